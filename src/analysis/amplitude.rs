@@ -1,0 +1,161 @@
+//! Amplitude measures over a steady window, accumulated while a run streams.
+
+use crate::model::{Contact, Response};
+
+/// Peak-to-peak, RMS about the mean, mean and extremes of one signal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Amplitude {
+    /// max - min.
+    pub peak_to_peak: f64,
+    /// Root-mean-square deviation from the mean.
+    pub rms: f64,
+    /// Mean.
+    pub mean: f64,
+    /// Minimum.
+    pub min: f64,
+    /// Maximum.
+    pub max: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Accumulator {
+    n: u64,
+    sum: f64,
+    sum_sq: f64,
+    min: f64,
+    max: f64,
+    shift: f64,
+}
+
+impl Accumulator {
+    fn new() -> Self {
+        Self {
+            n: 0,
+            sum: 0.0,
+            sum_sq: 0.0,
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+            shift: 0.0,
+        }
+    }
+
+    fn push(&mut self, v: f64) {
+        if self.n == 0 {
+            // Shifting by the first value keeps the variance accurate for offset signals.
+            self.shift = v;
+        }
+        let d = v - self.shift;
+        self.n += 1;
+        self.sum += d;
+        self.sum_sq += d * d;
+        self.min = self.min.min(v);
+        self.max = self.max.max(v);
+    }
+
+    fn amplitude(&self) -> Amplitude {
+        let n = self.n.max(1) as f64;
+        let mean_d = self.sum / n;
+        let var = (self.sum_sq / n - mean_d * mean_d).max(0.0);
+        Amplitude {
+            peak_to_peak: if self.n > 0 { self.max - self.min } else { 0.0 },
+            rms: var.sqrt(),
+            mean: self.shift + mean_d,
+            min: self.min,
+            max: self.max,
+        }
+    }
+}
+
+/// Names of the summarised degrees of freedom, in the order of [`Summary::dof`].
+pub const SUMMARY_DOF_NAMES: [&str; 7] = ["delta1", "delta2", "x1", "x2", "x4", "x5", "x6"];
+
+/// The amplitude summary of a run's window.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    /// Window start (s).
+    pub window_start_s: f64,
+    /// Samples in the window.
+    pub samples: u64,
+    /// δ1, δ2, x1, x2, x4, x5, x6 (m).
+    pub dof: [Amplitude; 7],
+    /// Fraction of the window each gap element (mesh1, mesh2, bearing1, 2, 4) is separated.
+    pub separated_fraction: [f64; 5],
+    /// Fraction of the window each element is on its back side.
+    pub back_fraction: [f64; 5],
+    /// Largest mesh forces in the window (N).
+    pub max_mesh_force_n: [f64; 2],
+    /// Largest |x| over the whole run, including the start-up (m): the start-up peak.
+    pub startup_peak_m: [f64; 7],
+}
+
+/// Accumulates a [`Summary`] from streamed responses.
+#[derive(Debug, Clone)]
+pub struct RunningSummary {
+    window_start_s: f64,
+    acc: [Accumulator; 7],
+    separated: [u64; 5],
+    back: [u64; 5],
+    max_force: [f64; 2],
+    peak: [f64; 7],
+}
+
+impl RunningSummary {
+    /// A summary over the samples with t ≥ `window_start_s`.
+    pub fn new(window_start_s: f64) -> Self {
+        Self {
+            window_start_s,
+            acc: [Accumulator::new(); 7],
+            separated: [0; 5],
+            back: [0; 5],
+            max_force: [f64::NEG_INFINITY; 2],
+            peak: [0.0; 7],
+        }
+    }
+
+    /// Adds one output.
+    pub fn push(&mut self, r: &Response) {
+        let v = [
+            r.delta_m[0],
+            r.delta_m[1],
+            r.x_m[0],
+            r.x_m[1],
+            r.x_m[2],
+            r.x_m[3],
+            r.x_m[4],
+        ];
+        for (p, x) in self.peak.iter_mut().zip(v) {
+            *p = p.max(x.abs());
+        }
+        if r.t_s < self.window_start_s {
+            return;
+        }
+        for (a, x) in self.acc.iter_mut().zip(v) {
+            a.push(x);
+        }
+        for (k, c) in r.contact.iter().enumerate() {
+            match c {
+                Contact::Separated => self.separated[k] += 1,
+                Contact::Back => self.back[k] += 1,
+                Contact::Drive => {}
+            }
+        }
+        for j in 0..2 {
+            self.max_force[j] = self.max_force[j].max(r.mesh_force_n[j]);
+        }
+    }
+
+    /// The summary so far.
+    pub fn finish(&self) -> Summary {
+        let n = self.acc[0].n;
+        let frac = |c: &[u64; 5]| c.map(|k| k as f64 / n.max(1) as f64);
+        Summary {
+            window_start_s: self.window_start_s,
+            samples: n,
+            dof: self.acc.map(|a| a.amplitude()),
+            separated_fraction: frac(&self.separated),
+            back_fraction: frac(&self.back),
+            max_mesh_force_n: self.max_force,
+            startup_peak_m: self.peak,
+        }
+    }
+}

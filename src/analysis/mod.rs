@@ -1,0 +1,9 @@
+//! Analyses built on the model: linear modes, amplitude measures, the analytic box response.
+
+mod amplitude;
+mod box_response;
+mod modes;
+
+pub use amplitude::{Amplitude, RunningSummary, SUMMARY_DOF_NAMES, Summary};
+pub use box_response::BoxResponse;
+pub use modes::{COORDINATE_NAMES, LinearSystem, Mode, natural_frequencies_rad_s};

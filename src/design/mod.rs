@@ -1,0 +1,16 @@
+//! Designs: the parameter sets of MODEL.md section 7, read from TOML design files.
+//!
+//! The built-in designs live in `assets/designs/*.toml` and are embedded in the binary, so
+//! `--design ordinary` works from any folder; a user copies one, edits it and passes its path.
+
+mod error;
+mod file;
+mod params;
+mod validate;
+
+pub use error::DesignError;
+pub use file::{BUILTIN, Design, builtin_names};
+pub use params::{
+    Bearings, Body, DesignParams, Gears, Interference, Joint, Load, MassSource, Meshes,
+    SpringDamper,
+};

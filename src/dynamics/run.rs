@@ -1,0 +1,260 @@
+//! The integration loop: a checked set-up, then outputs streamed to an observer.
+
+use std::ops::ControlFlow;
+
+use super::{IntegratorKind, SimOptions, SimulationError};
+use crate::analysis::natural_frequencies_rad_s;
+use crate::design::Joint;
+use crate::model::{Model, Response};
+use crate::solver::{Dopri5, Dopri5Options, Integrator, OdeSystem, Rk4, SolverStats};
+
+/// RK4's stability limit on the imaginary axis is 2√2 ≈ 2.83 per unit frequency; keep a margin.
+const RK4_STABILITY_PRODUCT: f64 = 2.5;
+/// The fewest steps allowed per period of the fastest excitation (mesh, bearing, interference).
+const MIN_STEPS_PER_EXCITATION_PERIOD: f64 = 16.0;
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// The whole duration was simulated.
+    Completed,
+    /// The observer asked to stop (e.g. Ctrl-C): the outputs so far are valid.
+    StoppedByObserver,
+}
+
+/// What a finished run reports.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunReport {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Outputs delivered to the observer.
+    pub outputs: usize,
+    /// Solver work.
+    pub stats: SolverStats,
+}
+
+/// A validated simulation of one model.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    model: Model,
+    opts: SimOptions,
+    tau_end: f64,
+    steps: u64,
+}
+
+fn bad(option: &'static str, value: f64, rule: &str) -> SimulationError {
+    SimulationError::BadOption {
+        option,
+        value: format!("{value}"),
+        rule: rule.to_string(),
+    }
+}
+
+impl Simulation {
+    /// Checks the options against the model.
+    pub fn new(model: Model, opts: SimOptions) -> Result<Self, SimulationError> {
+        if !(opts.duration_s.is_finite() && opts.duration_s > 0.0) {
+            return Err(bad("--duration", opts.duration_s, "a time in seconds > 0"));
+        }
+        if !(opts.dt_tau.is_finite() && opts.dt_tau > 0.0) {
+            return Err(bad("--dt-tau", opts.dt_tau, "a step > 0 (default 0.01)"));
+        }
+        if opts.every == 0 {
+            return Err(bad("--every", 0.0, "a whole number >= 1"));
+        }
+        if !(opts.tolerance.is_finite() && opts.tolerance > 0.0 && opts.tolerance < 1e-2) {
+            return Err(bad("--tolerance", opts.tolerance, "between 0 and 1e-2"));
+        }
+        let wn = model.physical.omega_n_rad_s();
+        let tau_end = opts.duration_s * wn;
+        let steps = (tau_end / opts.dt_tau).round();
+        if steps > 1e11 {
+            return Err(bad(
+                "--duration",
+                opts.duration_s,
+                "at most 1e11 steps of --dt-tau",
+            ));
+        }
+        let steps = (steps as u64).max(1);
+        // The fastest excitation must be sampled by enough steps.
+        let d = &model.dimless;
+        let mut fastest = d.omega_mesh[0].max(d.omega_mesh[1]);
+        for (w, on) in d.omega_b.iter().zip(d.eps_b) {
+            if on != 0.0 {
+                fastest = fastest.max(*w);
+            }
+        }
+        for (w, f) in d.omega_int.iter().zip(d.f_int) {
+            if f != 0.0 {
+                fastest = fastest.max(*w);
+            }
+        }
+        if fastest > 0.0 {
+            let limit = std::f64::consts::TAU / (MIN_STEPS_PER_EXCITATION_PERIOD * fastest);
+            if opts.dt_tau > limit {
+                return Err(SimulationError::StepTooLarge {
+                    dt_tau: opts.dt_tau,
+                    limit,
+                    reason: format!(
+                        "the fastest excitation (Ω = {fastest:.4}) needs at least \
+                         {MIN_STEPS_PER_EXCITATION_PERIOD} steps per period"
+                    ),
+                });
+            }
+        }
+        if opts.integrator == IntegratorKind::Rk4 {
+            let w_max = natural_frequencies_rad_s(&model.physical)
+                .last()
+                .copied()
+                .unwrap_or(0.0)
+                / wn;
+            let limit = RK4_STABILITY_PRODUCT / w_max;
+            if opts.dt_tau > limit {
+                return Err(SimulationError::StepTooLarge {
+                    dt_tau: opts.dt_tau,
+                    limit,
+                    reason: format!(
+                        "RK4 is unstable above about 2.8 / Ω_max, and the fastest mode is \
+                         Ω_max = {w_max:.3}"
+                    ),
+                });
+            }
+        }
+        Ok(Self {
+            model,
+            opts,
+            tau_end,
+            steps,
+        })
+    }
+
+    /// The model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The options.
+    pub fn options(&self) -> &SimOptions {
+        &self.opts
+    }
+
+    /// The joint simulated.
+    pub fn joint(&self) -> Joint {
+        self.model.joint()
+    }
+
+    /// The number of steps of dτ.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The dimensionless end time.
+    pub fn tau_end(&self) -> f64 {
+        self.tau_end
+    }
+
+    /// The number of outputs a complete run delivers (including τ = 0).
+    pub fn output_count(&self) -> usize {
+        (self.steps / self.opts.every as u64) as usize + 1
+    }
+
+    /// Runs, handing every output to `observer`, which may return `Break` to stop.
+    pub fn run(
+        &self,
+        mut observer: impl FnMut(&Response) -> ControlFlow<()>,
+    ) -> Result<RunReport, SimulationError> {
+        let y0 = self.model.initial_state(self.opts.init);
+        match self.model.joint() {
+            Joint::Flexible => {
+                let sys = self.model.flexible();
+                self.drive(&sys, y0, |y| *y, &mut observer)
+            }
+            Joint::Rigid => {
+                let sys = self.model.rigid();
+                self.drive(&sys, Model::narrow_rigid(&y0), Model::widen_rigid, &mut observer)
+            }
+        }
+    }
+
+    /// Runs and keeps every output.
+    pub fn run_collect(&self) -> Result<Vec<Response>, SimulationError> {
+        let mut out = Vec::with_capacity(self.output_count());
+        self.run(|r| {
+            out.push(*r);
+            ControlFlow::Continue(())
+        })?;
+        Ok(out)
+    }
+
+    fn drive<const N: usize, S: OdeSystem<N>>(
+        &self,
+        sys: &S,
+        y0: [f64; N],
+        widen: impl Fn(&[f64; N]) -> [f64; 14],
+        observer: &mut impl FnMut(&Response) -> ControlFlow<()>,
+    ) -> Result<RunReport, SimulationError> {
+        let h = self.opts.dt_tau;
+        match self.opts.integrator {
+            IntegratorKind::Rk4 => {
+                let mut integ = Rk4::new(sys, 0.0, y0, h);
+                self.drive_with(&mut integ, y0, widen, observer)
+            }
+            IntegratorKind::Dopri5 => {
+                let opts = Dopri5Options {
+                    rtol: self.opts.tolerance,
+                    atol: self.opts.tolerance,
+                    h_initial: h.min(1e-2),
+                    h_max: 0.5,
+                    ..Dopri5Options::default()
+                };
+                let mut integ = Dopri5::new(sys, 0.0, y0, opts);
+                self.drive_with(&mut integ, y0, widen, observer)
+            }
+        }
+    }
+
+    fn drive_with<const N: usize>(
+        &self,
+        integ: &mut impl Integrator<N>,
+        y0: [f64; N],
+        widen: impl Fn(&[f64; N]) -> [f64; 14],
+        observer: &mut impl FnMut(&Response) -> ControlFlow<()>,
+    ) -> Result<RunReport, SimulationError> {
+        let every = self.opts.every as u64;
+        let h = self.opts.dt_tau;
+        let mut outputs = 1;
+        if observer(&self.model.response(0.0, &widen(&y0))).is_break() {
+            return Ok(RunReport {
+                outcome: Outcome::StoppedByObserver,
+                outputs,
+                stats: integ.stats(),
+            });
+        }
+        let wn = self.model.physical.omega_n_rad_s();
+        let mut k = every;
+        while k <= self.steps {
+            let tau = k as f64 * h;
+            let y = integ
+                .advance_to(tau)
+                .map_err(|stop| SimulationError::Stopped {
+                    t_s: integ.tau() / wn,
+                    stop,
+                    stats: integ.stats(),
+                })?;
+            outputs += 1;
+            if observer(&self.model.response(tau, &widen(&y))).is_break() {
+                return Ok(RunReport {
+                    outcome: Outcome::StoppedByObserver,
+                    outputs,
+                    stats: integ.stats(),
+                });
+            }
+            k += every;
+        }
+        Ok(RunReport {
+            outcome: Outcome::Completed,
+            outputs,
+            stats: integ.stats(),
+        })
+    }
+}

@@ -1,0 +1,1 @@
+//! 3D geometry (being written).

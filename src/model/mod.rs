@@ -1,0 +1,63 @@
+//! The lumped model of the two-stage reducer in its box and base (MODEL.md sections 1-5).
+//!
+//! [`Physical`] holds the SI parameters, [`Dimensionless`] the coefficients of the reduced
+//! form, [`ReducedFlexible`] and [`ReducedRigid`] are the solver's ODE systems, and
+//! [`PhysicalForm`] is the 8-DOF form used to cross-check them.
+
+mod coefficients;
+mod element;
+mod excitation;
+mod initial;
+mod output;
+mod physical_form;
+mod reduced;
+
+pub use coefficients::{
+    Dimensionless, FALLBACK_LENGTH_SCALE_M, MassOverride, Physical, STANDARD_GRAVITY_M_PER_S2,
+};
+pub use element::{Contact, dead_zone};
+pub use excitation::{Excitation, PhasorSweep, Stage};
+pub use initial::{InitialCondition, StaticEquilibrium};
+pub use output::{DISPLACEMENT_NAMES, ELEMENT_NAMES, Response};
+pub use physical_form::{PhysicalForces, PhysicalForm};
+pub use reduced::{ReducedFlexible, ReducedRigid};
+
+use crate::design::{DesignParams, Joint};
+
+/// One design's model with a chosen joint: physical parameters and reduced coefficients.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    /// SI parameters.
+    pub physical: Physical,
+    /// Dimensionless coefficients.
+    pub dimless: Dimensionless,
+}
+
+impl Model {
+    /// The model of a design with the given joint; `masses` replaces the gear masses.
+    pub fn new(params: &DesignParams, joint: Joint, masses: Option<MassOverride>) -> Self {
+        let physical = Physical::new(params, joint, masses);
+        let dimless = Dimensionless::new(&physical);
+        Self { physical, dimless }
+    }
+
+    /// The joint in use.
+    pub fn joint(&self) -> Joint {
+        self.physical.joint
+    }
+
+    /// The time-varying terms.
+    pub fn excitation(&self) -> Excitation {
+        Excitation::new(&self.dimless)
+    }
+
+    /// The flexible-joint ODE system.
+    pub fn flexible(&self) -> ReducedFlexible {
+        ReducedFlexible::new(&self.physical)
+    }
+
+    /// The rigid-joint ODE system.
+    pub fn rigid(&self) -> ReducedRigid {
+        ReducedRigid::new(&self.physical)
+    }
+}

@@ -1,0 +1,74 @@
+//! Reference problems with analytic solutions, shared by tests, benchmarks and docs.
+
+use crate::analysis::BoxResponse;
+use crate::solver::{OdeSystem, TimeSweep};
+
+/// y'' = -ω² y: smooth, energy-conserving; y(t) = cos ωt for y(0) = 1, y'(0) = 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HarmonicOscillator {
+    /// Angular frequency.
+    pub omega: f64,
+}
+
+impl HarmonicOscillator {
+    /// The exact state [y, y'] at t from y(0) = 1, y'(0) = 0.
+    pub fn exact(&self, t: f64) -> [f64; 2] {
+        [(self.omega * t).cos(), -self.omega * (self.omega * t).sin()]
+    }
+}
+
+impl OdeSystem<2> for HarmonicOscillator {
+    type Stage = f64;
+    type Sweep = TimeSweep;
+    fn stage(&self, t: f64) -> f64 {
+        t
+    }
+    fn sweep(&self, t0: f64, h: f64) -> TimeSweep {
+        TimeSweep::new(t0, h)
+    }
+    fn rhs(&self, _t: &f64, y: &[f64; 2]) -> [f64; 2] {
+        [y[1], -self.omega * self.omega * y[0]]
+    }
+}
+
+/// The forced, damped box on its ground support, whose exact solution is [`BoxResponse`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForcedSdof {
+    /// The oscillator and its forcing.
+    pub box_response: BoxResponse,
+}
+
+impl ForcedSdof {
+    /// The exact displacement at t.
+    pub fn exact(&self, t: f64) -> f64 {
+        self.box_response.displacement(t)
+    }
+
+    /// The initial state [x0, v0].
+    pub fn initial_state(&self) -> [f64; 2] {
+        [self.box_response.x0_m, self.box_response.v0_m_per_s]
+    }
+}
+
+impl OdeSystem<2> for ForcedSdof {
+    type Stage = f64;
+    type Sweep = TimeSweep;
+    fn stage(&self, t: f64) -> f64 {
+        t
+    }
+    fn sweep(&self, t0: f64, h: f64) -> TimeSweep {
+        TimeSweep::new(t0, h)
+    }
+    fn rhs(&self, t: &f64, y: &[f64; 2]) -> [f64; 2] {
+        let b = &self.box_response;
+        let force: f64 = b.constant_force_n
+            + b.harmonics
+                .iter()
+                .map(|(f, w)| f * (w * t).cos())
+                .sum::<f64>();
+        [
+            y[1],
+            (force - b.damping_n_s_per_m * y[1] - b.stiffness_n_per_m * y[0]) / b.mass_kg,
+        ]
+    }
+}

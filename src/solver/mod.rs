@@ -1,0 +1,56 @@
+//! Integrators for the model's ODEs behind one small stepping API.
+//!
+//! [`Integrator::advance_to`] moves a solution to a requested time and returns the state there;
+//! it stops with a [`Stop`] that says why when the solution diverges or the step size collapses.
+//! [`Rk4`] is the paper's fixed-step classical Runge-Kutta; [`Dopri5`] is an adaptive
+//! Dormand-Prince 5(4) with dense output that locates every contact switch as an event.
+
+mod dopri5;
+mod rk4;
+mod stop;
+mod system;
+
+pub use dopri5::{Dopri5, Dopri5Options};
+pub use rk4::{Rk4, StageMode};
+pub use stop::{SolverStats, Stop};
+pub use system::{MAX_SWITCHES, OdeSystem, StageSweep, TimeSweep};
+
+/// A solution being stepped forward in τ.
+pub trait Integrator<const N: usize> {
+    /// The time the solution has reached.
+    fn tau(&self) -> f64;
+    /// The state at [`Integrator::tau`].
+    fn state(&self) -> &[f64; N];
+    /// Advances to `tau_target` (≥ the current output time) and returns the state there.
+    fn advance_to(&mut self, tau_target: f64) -> Result<[f64; N], Stop>;
+    /// Counts of work done so far.
+    fn stats(&self) -> SolverStats;
+}
+
+/// Largest |y| still considered a bounded solution: a dimensionless displacement of 1e8 gaps.
+pub const DIVERGENCE_LIMIT: f64 = 1.0e8;
+
+/// Checks a state for divergence after a step that ended at τ.
+#[inline]
+pub(crate) fn check_finite<const N: usize>(tau: f64, y: &[f64; N]) -> Result<(), Stop> {
+    let mut max_abs = 0.0_f64;
+    let mut worst = 0;
+    for (i, v) in y.iter().enumerate() {
+        let a = v.abs();
+        // `!(a <= max)` also catches NaN.
+        if !(a <= max_abs) {
+            max_abs = a;
+            worst = i;
+        }
+    }
+    if max_abs.is_finite() && max_abs < DIVERGENCE_LIMIT {
+        Ok(())
+    } else {
+        Err(Stop::Diverged {
+            tau,
+            component: worst,
+            value: y[worst],
+            state: y.to_vec(),
+        })
+    }
+}

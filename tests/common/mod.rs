@@ -1,0 +1,49 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use geardyn::design::{Design, DesignParams, Joint};
+use geardyn::model::Model;
+
+/// The parameters of a built-in design.
+pub fn params(name: &str) -> DesignParams {
+    Design::builtin(name).expect("built-in design loads").params
+}
+
+/// A model of a built-in design with its own joint.
+pub fn model(name: &str) -> Model {
+    let p = params(name);
+    Model::new(&p, p.joint, None)
+}
+
+/// A model with an explicit joint.
+pub fn model_with(p: &DesignParams, joint: Joint) -> Model {
+    Model::new(p, joint, None)
+}
+
+/// Turns every excitation off: ε, transmission error, bearing variation, interference.
+pub fn excitations_off(p: &mut DesignParams) {
+    p.mesh.stiffness_variation = [0.0; 2];
+    p.mesh.transmission_error_m = [0.0; 2];
+    p.bearings.stiffness_variation = [0.0; 3];
+    p.interference.low_amplitude_n = 0.0;
+    p.interference.high_amplitude_n = 0.0;
+}
+
+/// Closes every gap.
+pub fn gaps_closed(p: &mut DesignParams) {
+    p.mesh.half_backlash_m = [0.0; 2];
+    p.bearings.half_clearance_m = [0.0; 3];
+}
+
+/// Removes every damper.
+pub fn undamped(p: &mut DesignParams) {
+    p.mesh.damping_n_s_per_m = [0.0; 2];
+    p.bearings.damping_n_s_per_m = [0.0; 3];
+    p.box_base_joint.damping_n_s_per_m = 0.0;
+    p.ground.damping_n_s_per_m = 0.0;
+}
+
+/// Relative difference |a - b| / |b|.
+pub fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}

@@ -1,0 +1,73 @@
+//! MODEL.md 9.1 and 9.2: derived quantities and linearised natural frequencies.
+mod common;
+use common::{model, model_with, params, rel};
+use geardyn::analysis::natural_frequencies_rad_s;
+use geardyn::design::Joint;
+
+#[test]
+fn derived_quantities_of_the_ordinary_design() {
+    let m = model("ordinary");
+    let (me1, me2, _) = m.physical.equivalent_masses_kg();
+    let d = &m.dimless;
+    for (got, want, what) in [
+        (me1, 1.705675e-2, "m_e1"),
+        (me2, 0.4613709, "m_e2"),
+        (m.physical.omega_n_rad_s(), 132621.1, "omega_n"),
+        (d.mu1, 0.487336, "mu1"),
+        (d.lambda1, 0.974671, "lambda1"),
+        (d.lambda_c, 0.006754, "lambda_c"),
+        (d.f_t1, 0.031373, "f_T1"),
+        (d.f_t4, 0.117647, "f_T4"),
+        (d.g_bar, 5.5776e-6, "G"),
+        (d.omega_mesh[0], 0.30001, "Omega_e1"),
+    ] {
+        assert!(rel(got, want) < 2e-5 + 0.5e-6 / want.abs(), "{what}: {got} vs {want}");
+    }
+}
+
+#[test]
+fn lambda_identity_holds() {
+    for name in ["ordinary", "composite-gears", "lightweight"] {
+        let m = model(name);
+        let p = &m.physical;
+        let r2 = p.pitch_radius_m[1];
+        let sum = m.dimless.lambda1 + m.physical.equivalent_masses_kg().0 * r2 * r2 / p.inertia23_kg_m2();
+        assert!((sum - 1.0).abs() < 1e-12, "{name}: {sum}");
+    }
+}
+
+#[test]
+fn derived_quantities_of_the_light_gears() {
+    let m = model("lightweight");
+    assert!(rel(m.physical.equivalent_masses_kg().0, 1.091632e-2) < 1e-6);
+    assert!(rel(m.physical.omega_n_rad_s(), 165776.3) < 1e-6);
+}
+
+fn check_frequencies(got: &[f64], want: &[f64], what: &str) {
+    assert_eq!(got.len(), want.len(), "{what}: {got:?}");
+    assert!(got[0].abs() < 1e-3 * want[1], "{what}: rigid rotation {}", got[0]);
+    for (g, w) in got.iter().zip(want).skip(1) {
+        assert!(rel(*g, *w) < 1e-3, "{what}: {g} vs {w} (all: {got:?})");
+    }
+}
+
+#[test]
+fn natural_frequencies_match_the_reference() {
+    let p = params("ordinary");
+    check_frequencies(
+        &natural_frequencies_rad_s(&model_with(&p, Joint::Flexible).physical),
+        &[0.0, 1282.9, 5889.5, 14010.4, 22013.8, 37516.2, 88049.9, 181514.0],
+        "ordinary flexible",
+    );
+    check_frequencies(
+        &natural_frequencies_rad_s(&model_with(&p, Joint::Rigid).physical),
+        &[0.0, 1349.6, 13992.7, 21394.4, 37508.4, 87990.5, 181504.7],
+        "ordinary rigid",
+    );
+    let l = params("lightweight");
+    check_frequencies(
+        &natural_frequencies_rad_s(&model_with(&l, Joint::Flexible).physical),
+        &[0.0, 2112.6, 9813.5, 17552.4, 29231.0, 46920.0, 110235.2, 226919.5],
+        "lightweight flexible",
+    );
+}
