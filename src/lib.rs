@@ -25,3 +25,4 @@ pub mod output;
 pub mod record;
 pub mod reference;
 pub mod solver;
+pub mod study;

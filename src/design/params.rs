@@ -83,7 +83,7 @@ pub struct DesignParams {
     /// Interference forces on the box (off by default).
     pub interference: Interference,
     /// Shapes and materials of the 3D parts.
-    pub geometry: toml::Table,
+    pub geometry: crate::geometry::GeometryParams,
 }
 
 /// The four gears: arrays are ordered gear 1, 2, 3, 4.

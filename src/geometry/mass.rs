@@ -1,0 +1,95 @@
+//! Masses and inertias from the meshes and the design's densities (parry3d `MassProperties`).
+//!
+//! These are the masses of the parts as drawn. The dynamics use the design file's masses
+//! (MODEL.md 7 and 11) unless a design asks for `mass_source = "geometry"`.
+//!
+//! For the paper's Fig. 4 gear (m 2.5 mm, Z 17, B 15 mm, web outside 35 mm) with this crate's
+//! default hub and bore (bore 17 mm, hub 25.5 mm, full-width web) the composite web saves
+//! 31.3 % of the all-steel mass, against the paper's 39.25 %. The paper does not give its bore,
+//! hub or web thickness; the saving is `(1 - 1550/7850) * A_web / A_gear` = 0.80 times the web's
+//! share of the section, so the paper's figure corresponds to a web of 49 % of the section —
+//! a smaller bore or hub than assumed here (a 14 mm bore with a 21 mm hub gives 40.2 %).
+
+use super::error::GeometryError;
+use super::gear::build_gear_as;
+use super::machine::{Body, Machine};
+use super::params::{GearConstruction, GearTrainDims, GeometryParams};
+use super::part::Part;
+
+/// Masses of the model's bodies as drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GearSetMass {
+    /// Mass of gears 1..4 (rim + web + hub), kg.
+    pub gear_mass_kg: [f64; 4],
+    /// Polar moment of inertia of gears 1..4 about their own axes, kg m².
+    pub gear_polar_inertia_kg_m2: [f64; 4],
+    /// Mass of the housing: walls, ribs, bosses, flange, sleeves, seal ring, bolt heads (kg).
+    pub housing_mass_kg: f64,
+    /// Mass of the base plate (kg).
+    pub base_mass_kg: f64,
+}
+
+/// Mass (kg) and moment of inertia about the body's local Y axis through its origin (kg m²) of
+/// a set of parts, from parry3d's mass properties of each mesh.
+pub fn mass_and_axial_inertia<'a>(parts: impl IntoIterator<Item = &'a Part>) -> (f64, f64) {
+    let mut mass = 0.0;
+    let mut inertia = 0.0;
+    for part in parts {
+        let mp = part.mass_properties();
+        let m = f64::from(mp.mass());
+        // Inertia tensor about the part's centre of mass in the body frame; shift its yy
+        // component to the Y axis through the origin (parallel axes).
+        let i = mp.reconstruct_inertia_matrix();
+        let c = mp.local_com;
+        let (cx, cz) = (f64::from(c.x), f64::from(c.z));
+        mass += m;
+        inertia += f64::from(i.y_axis.y) + m * (cx * cx + cz * cz);
+    }
+    (mass, inertia)
+}
+
+/// Masses of gears, housing and base of a built machine.
+pub fn gear_set_mass(machine: &Machine) -> GearSetMass {
+    let mut gear_mass_kg = [0.0; 4];
+    let mut gear_polar_inertia_kg_m2 = [0.0; 4];
+    for g in 0..4 {
+        let (m, i) = mass_and_axial_inertia(machine.parts_of(Body::gear(g)));
+        gear_mass_kg[g] = m;
+        gear_polar_inertia_kg_m2[g] = i;
+    }
+    let mass_of = |b: Body| {
+        machine
+            .parts_of(b)
+            .map(|p| f64::from(p.mass_properties().mass()))
+            .sum()
+    };
+    GearSetMass {
+        gear_mass_kg,
+        gear_polar_inertia_kg_m2,
+        housing_mass_kg: mass_of(Body::Housing),
+        base_mass_kg: mass_of(Body::Base),
+    }
+}
+
+impl Machine {
+    /// Masses of gears, housing and base; see [`gear_set_mass`].
+    pub fn gear_set_mass(&self) -> GearSetMass {
+        gear_set_mass(self)
+    }
+}
+
+/// Weight saving of the composite construction of gear `gear_index` (0 = gear 1):
+/// `1 - mass(composite gear) / mass(same gear all steel)`, both from meshes.
+pub fn composite_saving(
+    dims: &GearTrainDims,
+    params: &GeometryParams,
+    gear_index: usize,
+) -> Result<f64, GeometryError> {
+    let mass = |c| -> Result<f64, GeometryError> {
+        let parts = build_gear_as(dims, params, gear_index, c)?;
+        Ok(mass_and_axial_inertia(&parts).0)
+    };
+    let composite = mass(GearConstruction::Composite)?;
+    let steel = mass(GearConstruction::Steel)?;
+    Ok(1.0 - composite / steel)
+}

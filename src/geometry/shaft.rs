@@ -1,0 +1,95 @@
+//! The three shafts: stepped steel cylinders along Y through both side walls, with the bearing
+//! that sits in each sleeve.
+//!
+//! A shaft has its seat diameter under its gear hubs and its journal diameter elsewhere (at the
+//! bearings and where it passes the other stage's plane, to clear that stage's gears).
+
+use super::error::GeometryError;
+use super::extrude::{Frame, X, Z, extrude, revolve};
+use super::machine::{Body, Layout};
+use super::params::{GearTrainDims, GeometryParams, Material};
+use super::part::Part;
+use super::region::Region2;
+
+/// Axial extent (y, m) of the seat of shaft `shaft_index`: under the hubs of its gears.
+pub fn seat_span_m(dims: &GearTrainDims, layout: &Layout, shaft_index: usize) -> [f64; 2] {
+    let h = dims.face_width_m / 2.0;
+    let [s1, s2] = layout.stage_y_m;
+    match shaft_index {
+        0 => [s1 - h, s1 + h],
+        1 => [s1 - h, s2 + h],
+        _ => [s2 - h, s2 + h],
+    }
+}
+
+/// Builds shaft `shaft_index` (0 = shaft 1, 1 = shaft 2, 2 = shaft 4) with its two bearings,
+/// in the shaft's frame (origin on the axis at y = 0).
+pub fn build_shaft(
+    dims: &GearTrainDims,
+    params: &GeometryParams,
+    layout: &Layout,
+    shaft_index: usize,
+) -> Result<Vec<Part>, GeometryError> {
+    let body = Body::shaft(shaft_index);
+    let segments = params.resolution.circle_segments as usize;
+    let steel = params.steel_density_kg_per_m3;
+    let lb = params.boss_length_m;
+    let y_a = layout.outer_min_m[1] - lb - params.shaft_overhang_m;
+    let y_b = layout.outer_max_m[1] + lb + params.shaft_overhang_m;
+    let rj = params.journal_diameters_m[shaft_index] / 2.0;
+    let rs = params.seat_diameters_m[shaft_index] / 2.0;
+    let [s0, s1] = seat_span_m(dims, layout, shaft_index);
+    let mut profile = vec![[y_a, rj], [s0, rj], [s0, rs], [s1, rs], [s1, rj], [y_b, rj]];
+    // No zero-length profile segments when seat and journal are equal.
+    profile.dedup();
+    let profile = merge_collinear(profile);
+    // Axis along Y: (a, b) = (z, x), so the frame is right-handed with w = +Y.
+    let frame = Frame::new([0.0; 3], Z, X);
+    let mut parts = vec![Part::new(
+        "shaft",
+        body,
+        Material::Steel,
+        steel,
+        revolve(&profile, &frame, segments),
+    )?];
+    let bearing = Region2::annulus(
+        [0.0; 2],
+        params.bearing_outer_diameters_m[shaft_index] / 2.0,
+        rj,
+        segments,
+        0.0,
+    );
+    let xz = Frame::new([0.0; 3], X, Z); // t = -y
+    let (clo, chi) = (layout.cavity_min_m[1], layout.cavity_max_m[1]);
+    let (lo, hi) = (layout.outer_min_m[1], layout.outer_max_m[1]);
+    parts.push(Part::new(
+        "bearing_front",
+        body,
+        Material::Steel,
+        steel,
+        extrude(&bearing, &xz, -clo, -lo + lb),
+    )?);
+    parts.push(Part::new(
+        "bearing_back",
+        body,
+        Material::Steel,
+        steel,
+        extrude(&bearing, &xz, -hi - lb, -chi),
+    )?);
+    Ok(parts)
+}
+
+/// Drops profile points where three consecutive points lie on one axis-parallel line.
+fn merge_collinear(p: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    let mut out: Vec<[f64; 2]> = Vec::with_capacity(p.len());
+    for q in p {
+        if out.len() >= 2 {
+            let (a, b) = (out[out.len() - 2], out[out.len() - 1]);
+            if (a[1] == b[1] && b[1] == q[1]) || (a[0] == b[0] && b[0] == q[0]) {
+                out.pop();
+            }
+        }
+        out.push(q);
+    }
+    out
+}

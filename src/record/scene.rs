@@ -1,0 +1,132 @@
+//! The 3D machine: static meshes per part, and per-body transforms over time.
+
+use rerun::{RecordingStream, TimeColumn};
+
+use super::{RecordError, RecordedRun};
+use crate::geometry::{Body, Machine};
+use crate::model::Response;
+
+/// Entity path of a body: shafts under the machine, gears under their shaft.
+pub(crate) fn body_path(design: &str, body: Body) -> String {
+    let m = format!("/{design}/machine");
+    match body {
+        Body::Gear1 => format!("{m}/shaft_1/gear_1"),
+        Body::Gear2 => format!("{m}/shaft_2/gear_2"),
+        Body::Gear3 => format!("{m}/shaft_2/gear_3"),
+        Body::Gear4 => format!("{m}/shaft_4/gear_4"),
+        other => format!("{m}/{}", other.name()),
+    }
+}
+
+/// The body a gear hangs from in the entity tree.
+fn parent_shaft(body: Body) -> Option<Body> {
+    match body {
+        Body::Gear1 => Some(Body::Shaft1),
+        Body::Gear2 | Body::Gear3 => Some(Body::Shaft2),
+        Body::Gear4 => Some(Body::Shaft4),
+        _ => None,
+    }
+}
+
+pub(super) fn log_coordinates(
+    rec: &RecordingStream,
+    runs: &[RecordedRun<'_>],
+) -> Result<(), RecordError> {
+    rec.log_static("/", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
+    for r in runs {
+        rec.log_static(
+            format!("/{}/machine", r.design.name()),
+            &rerun::ViewCoordinates::RIGHT_HAND_Z_UP(),
+        )?;
+    }
+    Ok(())
+}
+
+/// Every part's mesh, once, static, coloured by material.
+pub(super) fn log_machine(rec: &RecordingStream, run: &RecordedRun<'_>) -> Result<(), RecordError> {
+    let name = run.design.name();
+    for part in run.machine.parts() {
+        let [r, g, b] = part.rgb();
+        let mesh = rerun::Mesh3D::new(part.positions())
+            .with_triangle_indices(part.indices().iter().copied())
+            .with_vertex_normals(part.normals().iter().copied())
+            .with_albedo_factor(rerun::Rgba32::from_unmultiplied_rgba(r, g, b, 255));
+        let path = format!("{}/{}", body_path(name, part.body), part.name);
+        rec.log_static(path.clone(), &mesh)?;
+        rec.log_static(
+            path,
+            &rerun::AnyValues::default()
+                .with_component::<rerun::components::Text>(
+                    "material",
+                    [part.material.display_name()],
+                ),
+        )?;
+    }
+    Ok(())
+}
+
+/// The displayed rotation of a gear about the +Y axis: meshing gears turn in opposite senses
+/// (gear 1 and gear 4 positive, gears 2 and 3 negative), each by its nominal angle plus its
+/// vibratory angle.
+fn display_angle_rad(gear: usize, t_s: f64, nominal_rad_s: &[f64; 4], r: &Response) -> f64 {
+    let angle = nominal_rad_s[gear] * t_s + r.vibratory_angle_rad[gear];
+    let sense = if gear == 1 || gear == 2 { -1.0 } else { 1.0 };
+    (sense * angle).rem_euclid(std::f64::consts::TAU)
+}
+
+/// The vertical displacement (m) of a body.
+fn vertical_m(body: Body, r: &Response) -> f64 {
+    match body {
+        Body::Shaft1 | Body::Gear1 => r.x_m[0],
+        Body::Shaft2 | Body::Gear2 | Body::Gear3 => r.x_m[1],
+        Body::Shaft4 | Body::Gear4 => r.x_m[2],
+        Body::Housing => r.x_m[3],
+        Body::Base => r.x_m[4],
+    }
+}
+
+/// Transforms of every body, one `send_columns` call per entity.
+pub(super) fn log_motion(
+    rec: &RecordingStream,
+    run: &RecordedRun<'_>,
+    magnify: f64,
+) -> Result<(), RecordError> {
+    let name = run.design.name();
+    let frames: Vec<&Response> = run.samples.iter().step_by(run.motion_stride.max(1)).collect();
+    let times = || {
+        [
+            TimeColumn::new_duration_secs("sim_time", frames.iter().map(|r| r.t_s)),
+            TimeColumn::new_duration_secs("tau", frames.iter().map(|r| r.tau)),
+        ]
+    };
+    let nominal = run.model.nominal_speed_rad_s();
+    let machine: &Machine = run.machine;
+    for body in Body::ALL {
+        let rest = machine.world_from_body_at_rest(body);
+        // Gears are children of their shaft: their translation is relative to it, and the
+        // vertical motion comes from the shaft.
+        let (offset, moves) = match parent_shaft(body) {
+            Some(shaft) => {
+                let s = machine.world_from_body_at_rest(shaft);
+                ([rest[0] - s[0], rest[1] - s[1], rest[2] - s[2]], false)
+            }
+            None => (rest, true),
+        };
+        let translations = frames.iter().map(|r| {
+            let dz = if moves { magnify * vertical_m(body, r) } else { 0.0 };
+            [offset[0] as f32, offset[1] as f32, (offset[2] + dz) as f32]
+        });
+        let mut transform = rerun::Transform3D::update_fields().with_many_translation(translations);
+        if let Some(gear) = body.gear_index() {
+            transform = transform.with_many_quaternion(frames.iter().map(|r| {
+                glam::Quat::from_rotation_y(display_angle_rad(gear, r.t_s, &nominal, r) as f32)
+            }));
+        }
+        rec.send_columns(
+            body_path(name, body),
+            times(),
+            transform.columns_of_unit_batches()?,
+        )?;
+    }
+    Ok(())
+}
