@@ -1,1 +1,128 @@
-fn main(){}
+//! Criterion benchmarks of the hot paths: one RK4 step of each model, a DOPRI5 run, a whole
+//! 0.05 s simulation, and saving a `compare` recording. `scripts/bench.sh` prints the table.
+
+use std::hint::black_box;
+use std::sync::atomic::AtomicBool;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use geardyn::design::{Design, Joint};
+use geardyn::dynamics::{IntegratorKind, SimOptions};
+use geardyn::model::{InitialCondition, Model};
+use geardyn::record::{self, Layout, RecordedRun, Sink};
+use geardyn::solver::{Dopri5, Dopri5Options, Integrator, Rk4};
+use geardyn::study::{self, Prepared};
+
+fn ordinary() -> Design {
+    Design::builtin("ordinary").expect("built-in design")
+}
+
+fn rk4_steps(c: &mut Criterion) {
+    let d = ordinary();
+    let flexible = Model::new(&d.params, Joint::Flexible, None);
+    let sys = flexible.flexible();
+    let mut rk = Rk4::new(
+        &sys,
+        0.0,
+        flexible.initial_state(InitialCondition::Rest),
+        0.01,
+    );
+    c.bench_function("rk4_step_flexible", |b| {
+        b.iter(|| {
+            rk.step();
+            black_box(rk.state());
+        })
+    });
+    let rigid = Model::new(&d.params, Joint::Rigid, None);
+    let sys_r = rigid.rigid();
+    let y0 = Model::narrow_rigid(&rigid.initial_state(InitialCondition::Rest));
+    let mut rk_r = Rk4::new(&sys_r, 0.0, y0, 0.01);
+    c.bench_function("rk4_step_rigid", |b| {
+        b.iter(|| {
+            rk_r.step();
+            black_box(rk_r.state());
+        })
+    });
+}
+
+fn dopri5_run(c: &mut Criterion) {
+    let d = ordinary();
+    let m = Model::new(&d.params, Joint::Flexible, None);
+    let sys = m.flexible();
+    let y0 = m.initial_state(InitialCondition::Rest);
+    // 0.005 s of the full nonlinear model from rest, with contact events.
+    let tau_end = 0.005 * m.physical.omega_n_rad_s();
+    c.bench_function("dopri5_0.005s_flexible", |b| {
+        b.iter(|| {
+            let mut dp = Dopri5::new(&sys, 0.0, y0, Dopri5Options::default());
+            black_box(dp.advance_to(tau_end).expect("bounded"))
+        })
+    });
+}
+
+fn simulation(c: &mut Criterion) {
+    let d = ordinary();
+    let stop = AtomicBool::new(false);
+    let mut g = c.benchmark_group("simulate");
+    g.sample_size(10);
+    for kind in [IntegratorKind::Rk4, IntegratorKind::Dopri5] {
+        let p = Prepared::new(
+            &d,
+            SimOptions {
+                integrator: kind,
+                ..SimOptions::default()
+            },
+        )
+        .expect("valid");
+        g.bench_function(format!("{kind:?}_0.05s_summary_and_samples"), |b| {
+            b.iter(|| black_box(study::run(&p, p.series_stride(), None, &stop).expect("runs")))
+        });
+    }
+    g.finish();
+}
+
+fn recording(c: &mut Criterion) {
+    let stop = AtomicBool::new(false);
+    let designs = [
+        ordinary(),
+        Design::builtin("lightweight").expect("built-in"),
+    ];
+    let prepared: Vec<Prepared> = designs
+        .iter()
+        .map(|d| Prepared::new(d, SimOptions::default()).expect("valid"))
+        .collect();
+    let collected: Vec<_> = prepared
+        .iter()
+        .map(|p| study::run(p, p.series_stride(), None, &stop).expect("runs"))
+        .collect();
+    let dir = std::env::temp_dir().join(format!("geardyn-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("compare.rrd");
+    let mut g = c.benchmark_group("record");
+    g.sample_size(10);
+    g.bench_function("save_compare_0.05s", |b| {
+        b.iter(|| {
+            let runs: Vec<RecordedRun<'_>> = prepared
+                .iter()
+                .zip(&collected)
+                .enumerate()
+                .map(|(i, (p, c))| RecordedRun {
+                    design: &p.design,
+                    model: p.model(),
+                    machine: &p.machine,
+                    samples: &c.samples,
+                    motion_stride: c.samples.len().div_ceil(4000),
+                    summary: &c.summary,
+                    options: p.simulation.options(),
+                    color: record::design_color(p.design.name(), i),
+                })
+                .collect();
+            let sink = Sink::file(&path).expect("writable");
+            record::write_recording(sink, Layout::Compare, &runs, 200.0, "bench").expect("written")
+        })
+    });
+    g.finish();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+criterion_group!(benches, rk4_steps, dopri5_run, simulation, recording);
+criterion_main!(benches);

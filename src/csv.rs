@@ -34,7 +34,11 @@ pub fn write_row(w: &mut impl Write, r: &Response) -> io::Result<()> {
     }
     let th = r.vibratory_angle_rad;
     write!(w, ",{:e},{:e},{:e}", th[0], th[1], th[3])?;
-    for v in r.mesh_stiffness_n_per_m.iter().chain(&r.transmission_error_m) {
+    for v in r
+        .mesh_stiffness_n_per_m
+        .iter()
+        .chain(&r.transmission_error_m)
+    {
         write!(w, ",{v:e}")?;
     }
     writeln!(w, ",{:e}", r.interference_n)

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
     /// The folder does not exist or is not writable: choose another path or create the folder.
-    #[error("cannot write {path}: {source}")]
+    #[error("cannot write {path}")]
     Create {
         /// The requested output path.
         path: PathBuf,
@@ -18,7 +18,7 @@ pub enum OutputError {
         source: io::Error,
     },
     /// Writing or renaming failed (disk full, folder removed, ...).
-    #[error("failed while writing {path}: {source}")]
+    #[error("failed while writing {path}")]
     Write {
         /// The requested output path.
         path: PathBuf,

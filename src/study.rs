@@ -16,7 +16,7 @@ use crate::model::{MassOverride, Model, Response};
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {
     /// The design's geometry is invalid: see the message for the field and the fix.
-    #[error("{origin}: {source}")]
+    #[error("{origin}")]
     Geometry {
         /// The design's origin.
         origin: String,
@@ -25,7 +25,7 @@ pub enum StudyError {
         source: GeometryError,
     },
     /// The simulation could not be set up or stopped early.
-    #[error("{origin}: {source}")]
+    #[error("{origin}")]
     Simulation {
         /// The design's origin.
         origin: String,
@@ -43,7 +43,9 @@ impl StudyError {
     pub fn is_bad_input(&self) -> bool {
         match self {
             StudyError::Geometry { .. } => true,
-            StudyError::Simulation { source, .. } => !matches!(source, SimulationError::Stopped { .. }),
+            StudyError::Simulation { source, .. } => {
+                !matches!(source, SimulationError::Stopped { .. })
+            }
             StudyError::Csv(_) => false,
         }
     }
@@ -93,11 +95,17 @@ impl Prepared {
         };
         let joint = options.joint.unwrap_or(design.params.joint);
         let model = Model::new(&design.params, joint, masses);
-        let simulation = Simulation::new(model, SimOptions { joint: Some(joint), ..options })
-            .map_err(|source| StudyError::Simulation {
-                origin: design.origin.clone(),
-                source,
-            })?;
+        let simulation = Simulation::new(
+            model,
+            SimOptions {
+                joint: Some(joint),
+                ..options
+            },
+        )
+        .map_err(|source| StudyError::Simulation {
+            origin: design.origin.clone(),
+            source,
+        })?;
         Ok(Self {
             design: design.clone(),
             machine,
@@ -115,7 +123,11 @@ impl Prepared {
     pub fn series_stride(&self) -> usize {
         let m = self.model();
         let wn = m.physical.omega_n_rad_s();
-        let w_max = natural_frequencies_rad_s(&m.physical).last().copied().unwrap_or(1.0) / wn;
+        let w_max = natural_frequencies_rad_s(&m.physical)
+            .last()
+            .copied()
+            .unwrap_or(1.0)
+            / wn;
         let mut spacing = std::f64::consts::TAU / (10.0 * w_max.max(1e-9));
         let w_mesh = m.dimless.omega_mesh[0];
         if w_mesh > 0.0 {
@@ -153,7 +165,7 @@ pub fn run(
     let report = sim
         .run(|r| {
             summary.push(r);
-            if k % stride.max(1) == 0 {
+            if k.is_multiple_of(stride.max(1)) {
                 samples.push(*r);
             }
             k += 1;

@@ -21,7 +21,10 @@ fn derived_quantities_of_the_ordinary_design() {
         (d.g_bar, 5.5776e-6, "G"),
         (d.omega_mesh[0], 0.30001, "Omega_e1"),
     ] {
-        assert!(rel(got, want) < 2e-5 + 0.5e-6 / want.abs(), "{what}: {got} vs {want}");
+        assert!(
+            rel(got, want) < 2e-5 + 0.5e-6 / want.abs(),
+            "{what}: {got} vs {want}"
+        );
     }
 }
 
@@ -31,7 +34,8 @@ fn lambda_identity_holds() {
         let m = model(name);
         let p = &m.physical;
         let r2 = p.pitch_radius_m[1];
-        let sum = m.dimless.lambda1 + m.physical.equivalent_masses_kg().0 * r2 * r2 / p.inertia23_kg_m2();
+        let sum =
+            m.dimless.lambda1 + m.physical.equivalent_masses_kg().0 * r2 * r2 / p.inertia23_kg_m2();
         assert!((sum - 1.0).abs() < 1e-12, "{name}: {sum}");
     }
 }
@@ -45,7 +49,11 @@ fn derived_quantities_of_the_light_gears() {
 
 fn check_frequencies(got: &[f64], want: &[f64], what: &str) {
     assert_eq!(got.len(), want.len(), "{what}: {got:?}");
-    assert!(got[0].abs() < 1e-3 * want[1], "{what}: rigid rotation {}", got[0]);
+    assert!(
+        got[0].abs() < 1e-3 * want[1],
+        "{what}: rigid rotation {}",
+        got[0]
+    );
     for (g, w) in got.iter().zip(want).skip(1) {
         assert!(rel(*g, *w) < 1e-3, "{what}: {g} vs {w} (all: {got:?})");
     }
@@ -56,7 +64,9 @@ fn natural_frequencies_match_the_reference() {
     let p = params("ordinary");
     check_frequencies(
         &natural_frequencies_rad_s(&model_with(&p, Joint::Flexible).physical),
-        &[0.0, 1282.9, 5889.5, 14010.4, 22013.8, 37516.2, 88049.9, 181514.0],
+        &[
+            0.0, 1282.9, 5889.5, 14010.4, 22013.8, 37516.2, 88049.9, 181514.0,
+        ],
         "ordinary flexible",
     );
     check_frequencies(
@@ -67,7 +77,9 @@ fn natural_frequencies_match_the_reference() {
     let l = params("lightweight");
     check_frequencies(
         &natural_frequencies_rad_s(&model_with(&l, Joint::Flexible).physical),
-        &[0.0, 2112.6, 9813.5, 17552.4, 29231.0, 46920.0, 110235.2, 226919.5],
+        &[
+            0.0, 2112.6, 9813.5, 17552.4, 29231.0, 46920.0, 110235.2, 226919.5,
+        ],
         "lightweight flexible",
     );
 }

@@ -138,7 +138,10 @@ fn energy_drift_of_rk4_falls_as_the_fifth_power_of_the_step() {
     let d2 = rk4_energy_drift(&m, 0.1, 400.0);
     let ratio = d1 / d2;
     assert!(d1 > 1e-9, "drift too small to measure: {d1}");
-    assert!((28.0..36.0).contains(&ratio), "drift {d1} -> {d2}: ratio {ratio}");
+    assert!(
+        (28.0..36.0).contains(&ratio),
+        "drift {d1} -> {d2}: ratio {ratio}"
+    );
     // And it is a loss, as RK4's |R| < 1 predicts, not a gain.
     let m2 = &m;
     let sys = m2.flexible();
@@ -161,7 +164,11 @@ fn dopri5_with_contact_events_conserves_energy_with_gaps_open() {
     let mut dp = geardyn::solver::Dopri5::new(&sys, 0.0, y0, opts);
     let y = dp.advance_to(400.0).unwrap();
     let drift = (energy(&m, &y) - e0).abs() / e0;
-    assert!(dp.stats().events > 50, "the gaps must switch: {:?}", dp.stats());
+    assert!(
+        dp.stats().events > 50,
+        "the gaps must switch: {:?}",
+        dp.stats()
+    );
     assert!(drift < 1e-8, "energy drift {drift} with {:?}", dp.stats());
     // Without event location the kinks cost accuracy at the same tolerance.
     let mut plain = geardyn::solver::Dopri5::new(
@@ -219,9 +226,18 @@ fn box_decay_rate(name: &str) -> (f64, f64) {
 fn box_transient_decays_at_the_ground_damping_rate() {
     let (ord, ord_expected) = box_decay_rate("ordinary");
     let (light, light_expected) = box_decay_rate("lightweight");
-    assert!(rel(ord, ord_expected) < 0.05, "ordinary {ord} vs {ord_expected}");
-    assert!(rel(light, light_expected) < 0.05, "lightweight {light} vs {light_expected}");
-    assert!(light > ord, "the lighter design must decay faster: {light} vs {ord}");
+    assert!(
+        rel(ord, ord_expected) < 0.05,
+        "ordinary {ord} vs {ord_expected}"
+    );
+    assert!(
+        rel(light, light_expected) < 0.05,
+        "lightweight {light} vs {light_expected}"
+    );
+    assert!(
+        light > ord,
+        "the lighter design must decay faster: {light} vs {ord}"
+    );
 }
 
 #[test]
@@ -262,9 +278,9 @@ fn linear_limit_matches_the_receptance() {
     let (mut sums, mut count) = ([[0.0; 2]; 5], 0.0);
     sim.run(|r| {
         if r.t_s >= t0 {
-            for k in 0..5 {
-                sums[k][0] += r.x_m[k] * (w_l * r.t_s).cos();
-                sums[k][1] += r.x_m[k] * (w_l * r.t_s).sin();
+            for (sum, x) in sums.iter_mut().zip(r.x_m) {
+                sum[0] += x * (w_l * r.t_s).cos();
+                sum[1] += x * (w_l * r.t_s).sin();
             }
             count += 1.0;
         }
@@ -318,7 +334,12 @@ fn physical_and_reduced_forms_agree() {
         }
     }
     for i in 0..5 {
-        assert!(worst[i] / scale[i] < 1e-8, "x[{i}]: {} of {}", worst[i], scale[i]);
+        assert!(
+            worst[i] / scale[i] < 1e-8,
+            "x[{i}]: {} of {}",
+            worst[i],
+            scale[i]
+        );
     }
 }
 
@@ -339,7 +360,17 @@ fn run(p: &DesignParams, integrator: IntegratorKind, dt_tau: f64, every: usize) 
     sim.run_collect()
         .unwrap()
         .iter()
-        .map(|r| [r.delta_m[0], r.delta_m[1], r.x_m[0], r.x_m[1], r.x_m[2], r.x_m[3], r.x_m[4]])
+        .map(|r| {
+            [
+                r.delta_m[0],
+                r.delta_m[1],
+                r.x_m[0],
+                r.x_m[1],
+                r.x_m[2],
+                r.x_m[3],
+                r.x_m[4],
+            ]
+        })
         .collect()
 }
 
@@ -352,7 +383,10 @@ fn dopri5_agrees_with_a_fine_rk4_reference_on_the_nonlinear_model() {
     assert_eq!(fine.len(), dp.len());
     for k in 0..7 {
         let scale = fine.iter().fold(0.0_f64, |s, r| s.max(r[k].abs()));
-        let worst = fine.iter().zip(&dp).fold(0.0_f64, |w, (a, b)| w.max((a[k] - b[k]).abs()));
+        let worst = fine
+            .iter()
+            .zip(&dp)
+            .fold(0.0_f64, |w, (a, b)| w.max((a[k] - b[k]).abs()));
         assert!(worst / scale < 1e-6, "dof {k}: {worst:e} of {scale:e}");
     }
 }
@@ -362,7 +396,11 @@ fn runs_are_deterministic_and_the_phasor_path_matches_the_exact_path() {
     let p = params("lightweight");
     let a = run(&p, IntegratorKind::Rk4, 0.01, 7);
     let b = run(&p, IntegratorKind::Rk4, 0.01, 7);
-    assert!(a.iter().zip(&b).all(|(x, y)| x.iter().zip(y).all(|(u, v)| u.to_bits() == v.to_bits())));
+    assert!(
+        a.iter()
+            .zip(&b)
+            .all(|(x, y)| x.iter().zip(y).all(|(u, v)| u.to_bits() == v.to_bits()))
+    );
     let m = Model::new(&p, Joint::Flexible, None);
     let sys = m.flexible();
     let y0 = m.initial_state(InitialCondition::Static);
@@ -372,6 +410,11 @@ fn runs_are_deterministic_and_the_phasor_path_matches_the_exact_path() {
     let ye = exact.advance_to(2000.0).unwrap();
     for i in 0..14 {
         let scale = ye[i].abs().max(1e-3);
-        assert!((yf[i] - ye[i]).abs() / scale < 1e-12, "component {i}: {} vs {}", yf[i], ye[i]);
+        assert!(
+            (yf[i] - ye[i]).abs() / scale < 1e-12,
+            "component {i}: {} vs {}",
+            yf[i],
+            ye[i]
+        );
     }
 }

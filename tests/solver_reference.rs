@@ -15,7 +15,10 @@ fn rk4_error(h: f64) -> f64 {
 fn rk4_is_fourth_order_on_a_smooth_problem() {
     let (e1, e2, e3) = (rk4_error(0.1), rk4_error(0.05), rk4_error(0.025));
     let (o1, o2) = ((e1 / e2).log2(), (e2 / e3).log2());
-    assert!((o1 - 4.0).abs() < 0.1 && (o2 - 4.0).abs() < 0.1, "orders {o1}, {o2}");
+    assert!(
+        (o1 - 4.0).abs() < 0.1 && (o2 - 4.0).abs() < 0.1,
+        "orders {o1}, {o2}"
+    );
 }
 
 fn box_problem() -> ForcedSdof {
@@ -98,11 +101,11 @@ fn dense_output_is_accurate_between_steps() {
         ..Dopri5Options::default()
     };
     let mut dp = Dopri5::new(&osc, 0.0, [1.0, 0.0], opts);
-    for k in 1..=400 {
-        let t = k as f64 * 0.025;
+    for k in 1..=2000 {
+        let t = k as f64 * 0.005;
         let y = dp.advance_to(t).unwrap();
         assert!((y[0] - t.cos()).abs() < 1e-8, "t = {t}: {}", y[0] - t.cos());
     }
     // Outputs are much denser than the steps taken.
-    assert!(dp.stats().steps < 200, "{:?}", dp.stats());
+    assert!(dp.stats().steps < 500, "{:?}", dp.stats());
 }

@@ -7,7 +7,11 @@ use crate::design::Joint;
 use crate::model::Physical;
 
 /// Names of the physical coordinates, in matrix order (x6 is absent for the rigid joint).
-pub const COORDINATE_NAMES: [&str; 8] = ["theta1", "theta2", "theta4", "x1", "x2", "x4", "x5", "x6"];
+pub const COORDINATE_NAMES: [&str; 8] =
+    ["theta1", "theta2", "theta4", "x1", "x2", "x4", "x5", "x6"];
+
+/// A spring-damper element: its deflection as (coordinate, coefficient) pairs, k, c.
+type Element = (Vec<(usize, f64)>, f64, f64);
 
 /// The linearised system M q̈ + C q̇ + K q = F of the physical coordinates.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,7 +42,7 @@ impl LinearSystem {
         };
         let [r1, r2, r3, r4] = p.pitch_radius_m;
         let (x5, x6) = (6, if n == 8 { Some(7) } else { None });
-        let mut elements: Vec<(Vec<(usize, f64)>, f64, f64)> = vec![
+        let mut elements: Vec<Element> = vec![
             (
                 vec![(0, r1), (1, -r2), (3, 1.0), (4, -1.0)],
                 p.mesh_stiffness_n_per_m[0],

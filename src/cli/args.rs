@@ -55,10 +55,10 @@ pub struct RunArgs {
     #[arg(long, value_parser = parse_joint)]
     pub joint: Option<Joint>,
     /// Simulated time in seconds.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
     pub duration: f64,
     /// Step in dimensionless time τ = ω_n t (RK4), or output spacing (DOPRI5).
-    #[arg(long = "dt-tau", default_value_t = 0.01)]
+    #[arg(long = "dt-tau", default_value_t = 0.01, allow_negative_numbers = true)]
     pub dt_tau: f64,
     /// Integrator: rk4 (the paper's, fixed step) or dopri5 (adaptive, contact events located).
     #[arg(long, default_value = "rk4", value_parser = parse_integrator)]
@@ -67,14 +67,14 @@ pub struct RunArgs {
     #[arg(long, default_value = "rest", value_parser = parse_init)]
     pub init: InitialCondition,
     /// DOPRI5 relative and absolute tolerance.
-    #[arg(long, default_value_t = 1e-9)]
+    #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
     pub tolerance: f64,
     /// Save the Rerun recording here (.rrd). Without it, a viewer is spawned when `rerun` is on
     /// PATH, else the recording is saved to a default file.
     #[arg(long)]
     pub save: Option<PathBuf>,
     /// Magnification of the vertical displacements in the 3D view (default: automatic).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub magnify: Option<f64>,
 }
 

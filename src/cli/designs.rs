@@ -17,16 +17,22 @@ pub fn run(cmd: DesignsCommand) -> anyhow::Result<ExitCode> {
             println!("{:<18} {:<9} description", "name", "joint");
             for (name, _) in BUILTIN {
                 let d = Design::builtin(name)?;
-                println!("{:<18} {:<9} {}", name, d.params.joint, d.params.description);
+                println!(
+                    "{:<18} {:<9} {}",
+                    name, d.params.joint, d.params.description
+                );
             }
-            println!("\nShow one with `geardyn designs show NAME`; copy it with `--toml > my.toml`.");
+            println!(
+                "\nShow one with `geardyn designs show NAME`; copy it with `--toml > my.toml`."
+            );
         }
         DesignsCommand::Show {
             design,
             geometry,
             toml,
         } => {
-            let d = Design::resolve(&design).with_context(|| format!("loading design `{design}`"))?;
+            let d =
+                Design::resolve(&design).with_context(|| format!("loading design `{design}`"))?;
             if toml {
                 print!("{}", d.to_toml());
                 return Ok(ExitCode::SUCCESS);
@@ -43,24 +49,50 @@ fn show(d: &Design, with_geometry: bool) -> anyhow::Result<()> {
     let m = Model::new(p, p.joint, None);
     let ph = &m.physical;
     let (me1, me2, _) = ph.equivalent_masses_kg();
-    println!("  gears: Z = {:?}, module {} mm, face width {} mm", p.gears.teeth, p.gears.module_m * 1e3, p.gears.face_width_m * 1e3);
-    println!("  pitch radii r1..r4      {:?} mm", ph.pitch_radius_m.map(|r| (r * 1e6).round() / 1e3));
+    println!(
+        "  gears: Z = {:?}, module {} mm, face width {} mm",
+        p.gears.teeth,
+        p.gears.module_m * 1e3,
+        p.gears.face_width_m * 1e3
+    );
+    println!(
+        "  pitch radii r1..r4      {:?} mm",
+        ph.pitch_radius_m.map(|r| (r * 1e6).round() / 1e3)
+    );
     println!("  gear masses m1..m4      {:?} kg", ph.gear_mass_kg);
-    println!("  polar inertias I1..I4   {:?} kg m^2", ph.inertia_kg_m2.map(|i| format!("{i:.4e}")));
-    println!("  box m5, base m6         {} kg, {} kg", ph.box_mass_kg, ph.base_mass_kg);
-    println!("  load                    T1 = {} N m at {} rpm, gravity {}", p.load.input_torque_n_m, p.load.input_speed_rpm, p.load.gravity);
+    println!(
+        "  polar inertias I1..I4   {:?} kg m^2",
+        ph.inertia_kg_m2.map(|i| format!("{i:.4e}"))
+    );
+    println!(
+        "  box m5, base m6         {} kg, {} kg",
+        ph.box_mass_kg, ph.base_mass_kg
+    );
+    println!(
+        "  load                    T1 = {} N m at {} rpm, gravity {}",
+        p.load.input_torque_n_m, p.load.input_speed_rpm, p.load.gravity
+    );
     println!("\n  derived:");
     println!("  m_e1, m_e2              {me1:.6e} kg, {me2:.6e} kg");
     println!("  omega_n                 {:.1} rad/s", ph.omega_n_rad_s());
-    println!("  Omega_e1, Omega_e2      {:.5}, {:.5}", m.dimless.omega_mesh[0], m.dimless.omega_mesh[1]);
-    println!("  mesh frequencies        {:.1}, {:.1} rad/s", ph.mesh_frequency_rad_s[0], ph.mesh_frequency_rad_s[1]);
+    println!(
+        "  Omega_e1, Omega_e2      {:.5}, {:.5}",
+        m.dimless.omega_mesh[0], m.dimless.omega_mesh[1]
+    );
+    println!(
+        "  mesh frequencies        {:.1}, {:.1} rad/s",
+        ph.mesh_frequency_rad_s[0], ph.mesh_frequency_rad_s[1]
+    );
     for joint in [Joint::Flexible, Joint::Rigid] {
         let mj = Model::new(p, joint, None);
         let f = natural_frequencies_rad_s(&mj.physical);
         println!(
             "  natural freq. ({:<8})  {} rad/s",
             joint.as_str(),
-            f.iter().map(|w| format!("{w:.1}")).collect::<Vec<_>>().join(", ")
+            f.iter()
+                .map(|w| format!("{w:.1}"))
+                .collect::<Vec<_>>()
+                .join(", ")
         );
     }
     if with_geometry {
@@ -69,19 +101,36 @@ fn show(d: &Design, with_geometry: bool) -> anyhow::Result<()> {
             .with_context(|| format!("{}: building the 3D parts", d.origin))?;
         let g = geardyn::geometry::gear_set_mass(&machine);
         println!("\n  3D parts ({:?} gears):", p.geometry.gear_construction);
-        println!("  {:<8} {:>14} {:>14} {:>16} {:>16}", "gear", "mesh mass kg", "model mass kg", "mesh I kg m^2", "model I kg m^2");
+        println!(
+            "  {:<8} {:>14} {:>14} {:>16} {:>16}",
+            "gear", "mesh mass kg", "model mass kg", "mesh I kg m^2", "model I kg m^2"
+        );
         for i in 0..4 {
             println!(
                 "  {:<8} {:>14.5} {:>14.5} {:>16.4e} {:>16.4e}",
-                i + 1, g.gear_mass_kg[i], ph.gear_mass_kg[i], g.gear_polar_inertia_kg_m2[i], ph.inertia_kg_m2[i]
+                i + 1,
+                g.gear_mass_kg[i],
+                ph.gear_mass_kg[i],
+                g.gear_polar_inertia_kg_m2[i],
+                ph.inertia_kg_m2[i]
             );
         }
-        println!("  housing {:.3} kg (model m5 {} kg), base {:.3} kg (model m6 {} kg)", g.housing_mass_kg, ph.box_mass_kg, g.base_mass_kg, ph.base_mass_kg);
+        println!(
+            "  housing {:.3} kg (model m5 {} kg), base {:.3} kg (model m6 {} kg)",
+            g.housing_mass_kg, ph.box_mass_kg, g.base_mass_kg, ph.base_mass_kg
+        );
         for i in 0..4 {
             let s = geardyn::geometry::composite_saving(&dims, &p.geometry, i)?;
             println!("  composite web saving, gear {}: {:.2} %", i + 1, 100.0 * s);
         }
-        println!("  mass_source = {:?}: the model uses the {} masses", p.mass_source, match p.mass_source { geardyn::design::MassSource::File => "design file's", geardyn::design::MassSource::Geometry => "3D parts'" });
+        println!(
+            "  mass_source = {:?}: the model uses the {} masses",
+            p.mass_source,
+            match p.mass_source {
+                geardyn::design::MassSource::File => "design file's",
+                geardyn::design::MassSource::Geometry => "3D parts'",
+            }
+        );
     }
     Ok(())
 }

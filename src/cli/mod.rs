@@ -42,10 +42,14 @@ fn exit_code(e: &anyhow::Error) -> u8 {
         {
             return EXIT_BAD_INPUT;
         }
-        if let Some(o) = cause.downcast_ref::<geardyn::output::OutputError>() {
-            if matches!(o, geardyn::output::OutputError::Create { .. }) {
-                return EXIT_BAD_INPUT;
-            }
+        let output = cause
+            .downcast_ref::<geardyn::output::OutputError>()
+            .or_else(|| match cause.downcast_ref::<geardyn::record::RecordError>() {
+                Some(geardyn::record::RecordError::Output(o)) => Some(o),
+                _ => None,
+            });
+        if matches!(output, Some(geardyn::output::OutputError::Create { .. })) {
+            return EXIT_BAD_INPUT;
         }
         if let Some(s) = cause.downcast_ref::<geardyn::study::StudyError>() {
             return if s.is_bad_input() {

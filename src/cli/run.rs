@@ -42,15 +42,16 @@ fn interrupt_flag() -> Arc<AtomicBool> {
         if f.swap(true, Ordering::SeqCst) {
             std::process::exit(i32::from(EXIT_INTERRUPTED));
         }
-        eprintln!("\ninterrupted: finishing the files with what was simulated so far (Ctrl-C again to abort)");
+        eprintln!(
+            "\ninterrupted: finishing the files with what was simulated so far (Ctrl-C again to abort)"
+        );
     });
     flag
 }
 
 fn rerun_on_path() -> bool {
-    std::env::var_os("PATH").is_some_and(|paths| {
-        std::env::split_paths(&paths).any(|dir| dir.join("rerun").is_file())
-    })
+    std::env::var_os("PATH")
+        .is_some_and(|paths| std::env::split_paths(&paths).any(|dir| dir.join("rerun").is_file()))
 }
 
 /// The recording's sink: `--save`, else a spawned viewer, else a default file.
@@ -67,7 +68,11 @@ fn sink(save: &Option<PathBuf>, default_name: &str) -> anyhow::Result<Sink> {
         }
     };
     if path.extension().and_then(|e| e.to_str()) != Some("rrd") {
-        return Err(BadArgument(format!("--save {}: the recording must end in .rrd", path.display())).into());
+        return Err(BadArgument(format!(
+            "--save {}: the recording must end in .rrd",
+            path.display()
+        ))
+        .into());
     }
     Sink::file(&path).with_context(|| "reserving the recording file")
 }
@@ -94,18 +99,31 @@ fn print_summary(name: &str, p: &Prepared, c: &Collected, seconds: f64) {
         seconds,
         p.model().physical.omega_n_rad_s()
     );
-    println!("  amplitudes for t >= {:.4} s ({} outputs):", s.window_start_s, s.samples);
-    println!("  {:<8} {:>14} {:>12} {:>12} {:>16}", "dof", "peak-peak um", "rms um", "mean um", "start-up |x| um");
+    println!(
+        "  amplitudes for t >= {:.4} s ({} outputs):",
+        s.window_start_s, s.samples
+    );
+    println!(
+        "  {:<8} {:>14} {:>12} {:>12} {:>16}",
+        "dof", "peak-peak um", "rms um", "mean um", "start-up |x| um"
+    );
     for (k, n) in SUMMARY_DOF_NAMES.iter().enumerate() {
         let a = &s.dof[k];
         println!(
             "  {:<8} {:>14.4} {:>12.4} {:>12.4} {:>16.4}",
-            n, a.peak_to_peak * 1e6, a.rms * 1e6, a.mean * 1e6, s.startup_peak_m[k] * 1e6
+            n,
+            a.peak_to_peak * 1e6,
+            a.rms * 1e6,
+            a.mean * 1e6,
+            s.startup_peak_m[k] * 1e6
         );
     }
     println!("  {:<8} {:>14} {:>12}", "element", "separated", "back side");
     for (k, n) in ELEMENT_NAMES.iter().enumerate() {
-        println!("  {:<8} {:>14.4} {:>12.4}", n, s.separated_fraction[k], s.back_fraction[k]);
+        println!(
+            "  {:<8} {:>14.4} {:>12.4}",
+            n, s.separated_fraction[k], s.back_fraction[k]
+        );
     }
 }
 
@@ -138,7 +156,9 @@ fn write_record(
         .context("writing the recording")?;
     match written {
         Some(path) => {
-            let mb = std::fs::metadata(&path).map(|m| m.len() as f64 / 1e6).unwrap_or(0.0);
+            let mb = std::fs::metadata(&path)
+                .map(|m| m.len() as f64 / 1e6)
+                .unwrap_or(0.0);
             println!(
                 "\nrecording: {} ({mb:.1} MB, {:.2} s; displacements ×{magnify} in 3D). Open it with `rerun {}`",
                 path.display(),
@@ -152,7 +172,7 @@ fn write_record(
 }
 
 fn load(name: &str) -> anyhow::Result<Design> {
-    Design::resolve(name).with_context(|| format!("loading design `{name}`"))
+    Ok(Design::resolve(name)?)
 }
 
 /// `geardyn simulate`.
@@ -171,22 +191,42 @@ pub fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     let collected = match csv.as_mut() {
         Some(out) => {
             geardyn::csv::write_header(out.writer()).map_err(|e| out.error(e))?;
-            study::run(&prepared, prepared.series_stride(), Some(out.writer()), &stop)?
+            study::run(
+                &prepared,
+                prepared.series_stride(),
+                Some(out.writer()),
+                &stop,
+            )?
         }
         None => study::run(&prepared, prepared.series_stride(), None, &stop)?,
     };
-    print_summary(design.name(), &prepared, &collected, start.elapsed().as_secs_f64());
+    print_summary(
+        design.name(),
+        &prepared,
+        &collected,
+        start.elapsed().as_secs_f64(),
+    );
     if let Some(out) = csv {
         let path = out.finish().context("finishing the CSV")?;
         println!("\ncsv: {}", path.display());
     }
     let title = format!("geardyn simulate {}", design.name());
-    write_record(sink, Layout::Single, std::slice::from_ref(&prepared), std::slice::from_ref(&collected), magnify, &title)?;
+    write_record(
+        sink,
+        Layout::Single,
+        std::slice::from_ref(&prepared),
+        std::slice::from_ref(&collected),
+        magnify,
+        &title,
+    )?;
     Ok(finished(&[&collected]))
 }
 
 fn finished(runs: &[&Collected]) -> ExitCode {
-    if runs.iter().any(|c| c.report.outcome == Outcome::StoppedByObserver) {
+    if runs
+        .iter()
+        .any(|c| c.report.outcome == Outcome::StoppedByObserver)
+    {
         eprintln!("the run was interrupted: the files hold what was simulated until then");
         ExitCode::from(EXIT_INTERRUPTED)
     } else {
@@ -203,10 +243,18 @@ pub fn compare(a: CompareArgs) -> anyhow::Result<ExitCode> {
         ))
         .into());
     }
-    let designs = a.designs.iter().map(|n| load(n)).collect::<anyhow::Result<Vec<_>>>()?;
+    let designs = a
+        .designs
+        .iter()
+        .map(|n| load(n))
+        .collect::<anyhow::Result<Vec<_>>>()?;
     for (i, d) in designs.iter().enumerate() {
         if designs[..i].iter().any(|o| o.name() == d.name()) {
-            return Err(BadArgument(format!("--designs: `{}` is given twice; designs need distinct names", d.name())).into());
+            return Err(BadArgument(format!(
+                "--designs: `{}` is given twice; designs need distinct names",
+                d.name()
+            ))
+            .into());
         }
     }
     let magnify = check_magnify(a.run.magnify)?;
@@ -216,7 +264,10 @@ pub fn compare(a: CompareArgs) -> anyhow::Result<ExitCode> {
         .map(|d| Prepared::new(d, opts))
         .collect::<Result<Vec<_>, _>>()?;
     let names: Vec<&str> = designs.iter().map(Design::name).collect();
-    let sink = sink(&a.run.save, &format!("geardyn-compare-{}.rrd", names.join("-")))?;
+    let sink = sink(
+        &a.run.save,
+        &format!("geardyn-compare-{}.rrd", names.join("-")),
+    )?;
     let stop = interrupt_flag();
     let start = Instant::now();
     // One thread per design: the runs are independent, so the results do not depend on it.
@@ -230,7 +281,10 @@ pub fn compare(a: CompareArgs) -> anyhow::Result<ExitCode> {
             .collect();
         handles
             .into_iter()
-            .map(|h| h.join().unwrap_or_else(|_| panic!("a simulation thread panicked")))
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|_| panic!("a simulation thread panicked"))
+            })
             .collect::<Result<Vec<_>, _>>()
     })?;
     let seconds = start.elapsed().as_secs_f64();
@@ -239,7 +293,14 @@ pub fn compare(a: CompareArgs) -> anyhow::Result<ExitCode> {
     }
     print_ratios(&names, &collected);
     let title = format!("geardyn compare {}", names.join(" vs "));
-    write_record(sink, Layout::Compare, &prepared, &collected, magnify, &title)?;
+    write_record(
+        sink,
+        Layout::Compare,
+        &prepared,
+        &collected,
+        magnify,
+        &title,
+    )?;
     Ok(finished(&collected.iter().collect::<Vec<_>>()))
 }
 
@@ -255,4 +316,3 @@ fn print_ratios(names: &[&str], c: &[Collected]) {
         }
     }
 }
-

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum DesignError {
     /// The file could not be read: check the path and its permissions.
-    #[error("cannot read design file {path}: {source}")]
+    #[error("cannot read design file {path}")]
     Read {
         /// The path given.
         path: PathBuf,

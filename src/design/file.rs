@@ -6,7 +6,10 @@ use super::{DesignError, DesignParams};
 
 /// The built-in designs: (name, TOML text).
 pub const BUILTIN: &[(&str, &str)] = &[
-    ("ordinary", include_str!("../../assets/designs/ordinary.toml")),
+    (
+        "ordinary",
+        include_str!("../../assets/designs/ordinary.toml"),
+    ),
     (
         "composite-gears",
         include_str!("../../assets/designs/composite-gears.toml"),

@@ -34,7 +34,9 @@ impl std::str::FromStr for Joint {
         match s {
             "flexible" => Ok(Joint::Flexible),
             "rigid" => Ok(Joint::Rigid),
-            other => Err(format!("unknown joint `{other}`: use `flexible` or `rigid`")),
+            other => Err(format!(
+                "unknown joint `{other}`: use `flexible` or `rigid`"
+            )),
         }
     }
 }

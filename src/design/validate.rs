@@ -70,8 +70,7 @@ pub(super) fn validate(p: &DesignParams, origin: &str) -> Result<(), DesignError
     let c = Checker { origin };
     let name_ok = !p.name.is_empty()
         && p.name.len() <= 64
-        && p
-            .name
+        && p.name
             .chars()
             .all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_');
     if !name_ok {
@@ -111,30 +110,72 @@ pub(super) fn validate(p: &DesignParams, origin: &str) -> Result<(), DesignError
         c.each("gears.polar_inertia_kg_m2", inertia, Checker::positive)?;
     }
     let m = &p.mesh;
-    c.each("mesh.stiffness_n_per_m", &m.stiffness_n_per_m, Checker::positive)?;
-    c.each("mesh.stiffness_variation", &m.stiffness_variation, Checker::fraction)?;
-    c.each("mesh.damping_n_s_per_m", &m.damping_n_s_per_m, Checker::non_negative)?;
-    c.each("mesh.half_backlash_m", &m.half_backlash_m, Checker::non_negative)?;
-    c.each("mesh.transmission_error_m", &m.transmission_error_m, Checker::non_negative)?;
+    c.each(
+        "mesh.stiffness_n_per_m",
+        &m.stiffness_n_per_m,
+        Checker::positive,
+    )?;
+    c.each(
+        "mesh.stiffness_variation",
+        &m.stiffness_variation,
+        Checker::fraction,
+    )?;
+    c.each(
+        "mesh.damping_n_s_per_m",
+        &m.damping_n_s_per_m,
+        Checker::non_negative,
+    )?;
+    c.each(
+        "mesh.half_backlash_m",
+        &m.half_backlash_m,
+        Checker::non_negative,
+    )?;
+    c.each(
+        "mesh.transmission_error_m",
+        &m.transmission_error_m,
+        Checker::non_negative,
+    )?;
     c.each(
         "mesh.transmission_error_phase_rad",
         &m.transmission_error_phase_rad,
         Checker::finite,
     )?;
     let b = &p.bearings;
-    c.each("bearings.stiffness_n_per_m", &b.stiffness_n_per_m, Checker::positive)?;
-    c.each("bearings.stiffness_variation", &b.stiffness_variation, Checker::fraction)?;
+    c.each(
+        "bearings.stiffness_n_per_m",
+        &b.stiffness_n_per_m,
+        Checker::positive,
+    )?;
+    c.each(
+        "bearings.stiffness_variation",
+        &b.stiffness_variation,
+        Checker::fraction,
+    )?;
     c.each(
         "bearings.stiffness_frequency_rad_s",
         &b.stiffness_frequency_rad_s,
         Checker::non_negative,
     )?;
-    c.each("bearings.damping_n_s_per_m", &b.damping_n_s_per_m, Checker::non_negative)?;
-    c.each("bearings.half_clearance_m", &b.half_clearance_m, Checker::non_negative)?;
+    c.each(
+        "bearings.damping_n_s_per_m",
+        &b.damping_n_s_per_m,
+        Checker::non_negative,
+    )?;
+    c.each(
+        "bearings.half_clearance_m",
+        &b.half_clearance_m,
+        Checker::non_negative,
+    )?;
     c.positive("box.mass_kg", p.housing.mass_kg)?;
     c.positive("base.mass_kg", p.base.mass_kg)?;
-    c.positive("box_base_joint.stiffness_n_per_m", p.box_base_joint.stiffness_n_per_m)?;
-    c.non_negative("box_base_joint.damping_n_s_per_m", p.box_base_joint.damping_n_s_per_m)?;
+    c.positive(
+        "box_base_joint.stiffness_n_per_m",
+        p.box_base_joint.stiffness_n_per_m,
+    )?;
+    c.non_negative(
+        "box_base_joint.damping_n_s_per_m",
+        p.box_base_joint.damping_n_s_per_m,
+    )?;
     c.positive("ground.stiffness_n_per_m", p.ground.stiffness_n_per_m)?;
     c.non_negative("ground.damping_n_s_per_m", p.ground.damping_n_s_per_m)?;
     c.finite("load.input_torque_n_m", p.load.input_torque_n_m)?;

@@ -20,7 +20,9 @@ impl std::str::FromStr for IntegratorKind {
         match s {
             "rk4" => Ok(Self::Rk4),
             "dopri5" => Ok(Self::Dopri5),
-            other => Err(format!("unknown integrator `{other}`: use `rk4` or `dopri5`")),
+            other => Err(format!(
+                "unknown integrator `{other}`: use `rk4` or `dopri5`"
+            )),
         }
     }
 }
@@ -74,7 +76,7 @@ pub enum SimulationError {
     /// The RK4 step cannot resolve the fastest mode or the fastest excitation:
     /// use a `--dt-tau` at or below the limit given.
     #[error(
-        "--dt-tau {dt_tau} is too large: {reason}; use --dt-tau {limit:.4} or less (the default is 0.01)"
+        "--dt-tau {dt_tau} is too large: {reason}; use --dt-tau {limit} or less (the default is 0.01)"
     )]
     StepTooLarge {
         /// The step requested.

@@ -89,18 +89,17 @@ impl Simulation {
                 fastest = fastest.max(*w);
             }
         }
+        // Both limits are computed; the smaller one is reported, rounded down so that the
+        // advised value is itself accepted.
+        let mut limits: Vec<(f64, String)> = Vec::new();
         if fastest > 0.0 {
-            let limit = std::f64::consts::TAU / (MIN_STEPS_PER_EXCITATION_PERIOD * fastest);
-            if opts.dt_tau > limit {
-                return Err(SimulationError::StepTooLarge {
-                    dt_tau: opts.dt_tau,
-                    limit,
-                    reason: format!(
-                        "the fastest excitation (Ω = {fastest:.4}) needs at least \
-                         {MIN_STEPS_PER_EXCITATION_PERIOD} steps per period"
-                    ),
-                });
-            }
+            limits.push((
+                std::f64::consts::TAU / (MIN_STEPS_PER_EXCITATION_PERIOD * fastest),
+                format!(
+                    "the fastest excitation (Ω = {fastest:.4}) needs at least \
+                     {MIN_STEPS_PER_EXCITATION_PERIOD} steps per period"
+                ),
+            ));
         }
         if opts.integrator == IntegratorKind::Rk4 {
             let w_max = natural_frequencies_rad_s(&model.physical)
@@ -108,17 +107,26 @@ impl Simulation {
                 .copied()
                 .unwrap_or(0.0)
                 / wn;
-            let limit = RK4_STABILITY_PRODUCT / w_max;
-            if opts.dt_tau > limit {
-                return Err(SimulationError::StepTooLarge {
-                    dt_tau: opts.dt_tau,
-                    limit,
-                    reason: format!(
+            if w_max > 0.0 {
+                limits.push((
+                    RK4_STABILITY_PRODUCT / w_max,
+                    format!(
                         "RK4 is unstable above about 2.8 / Ω_max, and the fastest mode is \
                          Ω_max = {w_max:.3}"
                     ),
-                });
+                ));
             }
+        }
+        if let Some((limit, reason)) = limits
+            .into_iter()
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .filter(|(limit, _)| opts.dt_tau > *limit)
+        {
+            return Err(SimulationError::StepTooLarge {
+                dt_tau: opts.dt_tau,
+                limit: (limit * 1e4).floor() / 1e4,
+                reason,
+            });
         }
         Ok(Self {
             model,
@@ -171,7 +179,12 @@ impl Simulation {
             }
             Joint::Rigid => {
                 let sys = self.model.rigid();
-                self.drive(&sys, Model::narrow_rigid(&y0), Model::widen_rigid, &mut observer)
+                self.drive(
+                    &sys,
+                    Model::narrow_rigid(&y0),
+                    Model::widen_rigid,
+                    &mut observer,
+                )
             }
         }
     }

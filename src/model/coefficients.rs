@@ -125,7 +125,10 @@ impl Physical {
             } else {
                 0.0
             },
-            interference_n: [p.interference.low_amplitude_n, p.interference.high_amplitude_n],
+            interference_n: [
+                p.interference.low_amplitude_n,
+                p.interference.high_amplitude_n,
+            ],
             interference_rad_s: [
                 p.interference.low_frequency_rad_s,
                 p.interference.high_frequency_rad_s,

@@ -4,13 +4,9 @@
 /// u - β above the gap, 0 inside it, u + β below it. Odd, continuous, slope 0 or 1.
 #[inline(always)]
 pub fn dead_zone(u: f64, beta: f64) -> f64 {
-    if u > beta {
-        u - beta
-    } else if u < -beta {
-        u + beta
-    } else {
-        0.0
-    }
+    // u - clamp(u, -β, β): branch-free (min/max instructions), so contacts that open and
+    // close at random cost no mispredicted branches. NaN propagates.
+    u - u.max(-beta).min(beta)
 }
 
 /// Where an element with a gap is: in contact on the drive side, inside its gap, or on the back side.

@@ -145,9 +145,8 @@ impl PhasorSweep {
     pub fn next_step(&mut self) -> [Stage; 3] {
         let mid = rotate(&self.ph, &self.rot_half);
         self.step += 1;
-        let end = if self.step % RESEED_STEPS == 0 {
-            self.exc
-                .phasors_at(self.tau0 + self.step as f64 * self.h)
+        let end = if self.step.is_multiple_of(RESEED_STEPS) {
+            self.exc.phasors_at(self.tau0 + self.step as f64 * self.h)
         } else {
             rotate(&mid, &self.rot_half)
         };

@@ -19,7 +19,9 @@ impl std::str::FromStr for InitialCondition {
         match s {
             "rest" => Ok(Self::Rest),
             "static" => Ok(Self::Static),
-            other => Err(format!("unknown initial condition `{other}`: use `rest` or `static`")),
+            other => Err(format!(
+                "unknown initial condition `{other}`: use `rest` or `static`"
+            )),
         }
     }
 }

@@ -1,7 +1,7 @@
 //! The observables of a reduced state in SI units: what users plot, write and record.
 
-use super::element::{Contact, dead_zone};
 use super::Model;
+use super::element::{Contact, dead_zone};
 
 /// Everything geardyn reports about one instant, in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]

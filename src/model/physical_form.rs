@@ -57,13 +57,21 @@ impl PhysicalForm {
             let ph = w * t + p.transmission_error_phase_rad[j];
             let e = p.transmission_error_m[j] * ph.cos();
             let e_rate = -p.transmission_error_m[j] * w * ph.sin();
-            let k = p.mesh_stiffness_n_per_m[j]
-                * (1.0 + p.mesh_stiffness_variation[j] * (w * t).cos());
+            let k =
+                p.mesh_stiffness_n_per_m[j] * (1.0 + p.mesh_stiffness_variation[j] * (w * t).cos());
             k * dead_zone(geo - e, p.half_backlash_m[j])
                 + p.mesh_damping_n_s_per_m[j] * (geo_rate - e_rate)
         };
-        let fm1 = mesh(0, r1 * th1 - r2 * th2 + x1 - x2, r1 * w1 - r2 * w2 + u1 - u2);
-        let fm2 = mesh(1, r3 * th2 - r4 * th4 + x2 - x4, r3 * w2 - r4 * w4 + u2 - u4);
+        let fm1 = mesh(
+            0,
+            r1 * th1 - r2 * th2 + x1 - x2,
+            r1 * w1 - r2 * w2 + u1 - u2,
+        );
+        let fm2 = mesh(
+            1,
+            r3 * th2 - r4 * th4 + x2 - x4,
+            r3 * w2 - r4 * w4 + u2 - u4,
+        );
         let bearing = |i: usize, rel: f64, rel_rate: f64| {
             let k = p.bearing_stiffness_n_per_m[i]
                 * (1.0

@@ -61,8 +61,8 @@ fn common(d: &Dimensionless, s: &Stage, q: [f64; 6], v: [f64; 6]) -> Common {
 #[inline(always)]
 fn mesh_accels(d: &Dimensionless, s: &Stage, c: &Common) -> (f64, f64) {
     let dd1 = d.lambda1 * d.f_t1 - c.f_m1 + d.lambda_c * c.f_m2 + c.a1 - c.a2 + s.te_accel[0];
-    let dd2 = d.lambda_c * c.f_m1 - d.lambda2 * c.f_m2 + d.lambda4 * d.f_t4 + c.a2 - c.a4
-        + s.te_accel[1];
+    let dd2 =
+        d.lambda_c * c.f_m1 - d.lambda2 * c.f_m2 + d.lambda4 * d.f_t4 + c.a2 - c.a4 + s.te_accel[1];
     (dd1, dd2)
 }
 
@@ -119,7 +119,7 @@ impl OdeSystem<14> for ReducedFlexible {
         self.exc.sweep(tau0, h)
     }
 
-    #[inline]
+    #[inline(always)]
     fn rhs(&self, s: &Stage, y: &[f64; 14]) -> [f64; 14] {
         let d = &self.d;
         let q = [y[0], y[1], y[2], y[3], y[4], y[5]];
@@ -152,7 +152,7 @@ impl OdeSystem<12> for ReducedRigid {
         self.exc.sweep(tau0, h)
     }
 
-    #[inline]
+    #[inline(always)]
     fn rhs(&self, s: &Stage, y: &[f64; 12]) -> [f64; 12] {
         let d = &self.d;
         let q = [y[0], y[1], y[2], y[3], y[4], y[5]];

@@ -43,12 +43,25 @@ pub(super) fn blueprint(layout: Layout, runs: &[RecordedRun<'_>], magnify: f64) 
     let root: ContainerLike = match layout {
         Layout::Single => {
             let plots = Vertical::new([
-                plot("Displacements x1 x2 x4 x5 x6 [m]", runs, &["displacement/**"]),
+                plot(
+                    "Displacements x1 x2 x4 x5 x6 [m]",
+                    runs,
+                    &["displacement/**"],
+                ),
                 plot("Mesh deflections δ1 δ2 [m]", runs, &["mesh_deflection/**"]),
-                plot("Mesh and bearing forces [N]", runs, &["mesh_force/**", "bearing_force/**"]),
-                plot("Contact: +1 drive, 0 apart, -1 back side", runs, &["contact/**"]),
+                plot(
+                    "Mesh and bearing forces [N]",
+                    runs,
+                    &["mesh_force/**", "bearing_force/**"],
+                ),
+                plot(
+                    "Contact: +1 drive, 0 apart, -1 back side",
+                    runs,
+                    &["contact/**"],
+                ),
             ]);
-            let mut left: Vec<ContainerLike> = runs.iter().take(1).map(|r| view_3d(r, magnify)).collect();
+            let mut left: Vec<ContainerLike> =
+                runs.iter().take(1).map(|r| view_3d(r, magnify)).collect();
             left.push(notes);
             let left = Vertical::new(left).with_row_shares([3.0, 1.0]);
             Horizontal::new([left.into(), plots.into()])
@@ -60,7 +73,11 @@ pub(super) fn blueprint(layout: Layout, runs: &[RecordedRun<'_>], magnify: f64) 
             let plots = Horizontal::new([
                 plot("Box x5 [m]", runs, &["displacement/x5"]),
                 plot("Shaft 2 x2 [m]", runs, &["displacement/x2"]),
-                plot("Stage-1 mesh deflection δ1 [m]", runs, &["mesh_deflection/delta1"]),
+                plot(
+                    "Stage-1 mesh deflection δ1 [m]",
+                    runs,
+                    &["mesh_deflection/delta1"],
+                ),
                 notes,
             ])
             .with_column_shares([1.0, 1.0, 1.0, 0.9]);

@@ -36,20 +36,47 @@ pub(super) fn log_notes(
         let d = &r.model.dimless;
         let (me1, me2, _) = p.equivalent_masses_kg();
         let freqs = natural_frequencies_rad_s(p);
-        let _ = writeln!(md, "## {} ({} joint)\n\n{}\n", r.design.name(), p.joint, r.design.params.description);
+        let _ = writeln!(
+            md,
+            "## {} ({} joint)\n\n{}\n",
+            r.design.name(),
+            p.joint,
+            r.design.params.description
+        );
         let _ = writeln!(md, "| quantity | value |\n|---|---|");
         let rows = [
             ("gear masses m1..m4", format!("{:?} kg", p.gear_mass_kg)),
-            ("box m5, base m6", format!("{} kg, {} kg", p.box_mass_kg, p.base_mass_kg)),
+            (
+                "box m5, base m6",
+                format!("{} kg, {} kg", p.box_mass_kg, p.base_mass_kg),
+            ),
             ("m_e1, m_e2", format!("{me1:.6e} kg, {me2:.6e} kg")),
             ("ω_n", format!("{:.1} rad/s", p.omega_n_rad_s())),
             ("Ω_e1 (mesh / ω_n)", format!("{:.5}", d.omega_mesh[0])),
-            ("input", format!("{} N m at {:.0} rpm", p.input_torque_n_m, p.input_speed_rad_s * 60.0 / std::f64::consts::TAU)),
+            (
+                "input",
+                format!(
+                    "{} N m at {:.0} rpm",
+                    p.input_torque_n_m,
+                    p.input_speed_rad_s * 60.0 / std::f64::consts::TAU
+                ),
+            ),
             (
                 "natural frequencies",
-                freqs.iter().map(|w| format!("{w:.1}")).collect::<Vec<_>>().join(", ") + " rad/s",
+                freqs
+                    .iter()
+                    .map(|w| format!("{w:.1}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+                    + " rad/s",
             ),
-            ("integrator", format!("{:?}, dτ = {}, start {:?}", r.options.integrator, r.options.dt_tau, r.options.init)),
+            (
+                "integrator",
+                format!(
+                    "{:?}, dτ = {}, start {:?}",
+                    r.options.integrator, r.options.dt_tau, r.options.init
+                ),
+            ),
             ("source", r.design.origin.clone()),
         ];
         for (k, v) in rows {

@@ -55,11 +55,10 @@ pub(super) fn log_machine(rec: &RecordingStream, run: &RecordedRun<'_>) -> Resul
         rec.log_static(path.clone(), &mesh)?;
         rec.log_static(
             path,
-            &rerun::AnyValues::default()
-                .with_component::<rerun::components::Text>(
-                    "material",
-                    [part.material.display_name()],
-                ),
+            &rerun::AnyValues::default().with_component::<rerun::components::Text>(
+                "material",
+                [part.material.display_name()],
+            ),
         )?;
     }
     Ok(())
@@ -92,7 +91,11 @@ pub(super) fn log_motion(
     magnify: f64,
 ) -> Result<(), RecordError> {
     let name = run.design.name();
-    let frames: Vec<&Response> = run.samples.iter().step_by(run.motion_stride.max(1)).collect();
+    let frames: Vec<&Response> = run
+        .samples
+        .iter()
+        .step_by(run.motion_stride.max(1))
+        .collect();
     let times = || {
         [
             TimeColumn::new_duration_secs("sim_time", frames.iter().map(|r| r.t_s)),
@@ -113,7 +116,11 @@ pub(super) fn log_motion(
             None => (rest, true),
         };
         let translations = frames.iter().map(|r| {
-            let dz = if moves { magnify * vertical_m(body, r) } else { 0.0 };
+            let dz = if moves {
+                magnify * vertical_m(body, r)
+            } else {
+                0.0
+            };
             [offset[0] as f32, offset[1] as f32, (offset[2] + dz) as f32]
         });
         let mut transform = rerun::Transform3D::update_fields().with_many_translation(translations);

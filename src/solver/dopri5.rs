@@ -100,7 +100,8 @@ impl<const N: usize> Dense<N> {
 pub struct Dopri5<'a, const N: usize, S: OdeSystem<N>> {
     sys: &'a S,
     opts: Dopri5Options,
-    tau: f64,
+    /// The time the solution (not the output) has reached.
+    t_sol: f64,
     y: [f64; N],
     k1: [f64; N],
     k1_valid: bool,
@@ -118,7 +119,7 @@ impl<'a, const N: usize, S: OdeSystem<N>> Dopri5<'a, N, S> {
         Self {
             sys,
             opts,
-            tau: tau0,
+            t_sol: tau0,
             y: y0,
             k1: [0.0; N],
             k1_valid: false,
@@ -139,19 +140,19 @@ impl<'a, const N: usize, S: OdeSystem<N>> Dopri5<'a, N, S> {
     fn step(&mut self) -> Result<(), Stop> {
         if !self.k1_valid {
             let y = self.y;
-            self.k1 = self.f(self.tau, &y);
+            self.k1 = self.f(self.t_sol, &y);
             self.k1_valid = true;
         }
         loop {
             let h = self.h;
             if h < self.opts.h_min {
                 return Err(Stop::StepTooSmall {
-                    tau: self.tau,
+                    tau: self.t_sol,
                     h,
                     h_min: self.opts.h_min,
                 });
             }
-            let (t, y, k1) = (self.tau, self.y, self.k1);
+            let (t, y, k1) = (self.t_sol, self.y, self.k1);
             let comb = |ks: &[(&[f64; N], f64)]| -> [f64; N] {
                 std::array::from_fn(|i| y[i] + h * ks.iter().map(|(k, a)| a * k[i]).sum::<f64>())
             };
@@ -171,8 +172,7 @@ impl<'a, const N: usize, S: OdeSystem<N>> Dopri5<'a, N, S> {
             let mut err2 = 0.0;
             for i in 0..N {
                 let e = h
-                    * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i]
-                        + E7 * k7[i]);
+                    * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
                 let sc = self.opts.atol + self.opts.rtol * y[i].abs().max(y1[i].abs());
                 err2 += (e / sc) * (e / sc);
             }
@@ -198,8 +198,7 @@ impl<'a, const N: usize, S: OdeSystem<N>> Dopri5<'a, N, S> {
                 r[2][i] = bspl;
                 r[3][i] = dy - h * k7[i] - bspl;
                 r[4][i] = h
-                    * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i]
-                        + D7 * k7[i]);
+                    * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
             }
             let dense = Dense { t0: t, h, r };
             self.stats.steps += 1;
@@ -212,18 +211,18 @@ impl<'a, const N: usize, S: OdeSystem<N>> Dopri5<'a, N, S> {
                 Some(te) => {
                     self.stats.events += 1;
                     self.y = dense.eval(te);
-                    self.tau = te;
+                    self.t_sol = te;
                     self.k1_valid = false;
                 }
                 None => {
                     self.y = y1;
-                    self.tau = t + h;
+                    self.t_sol = t + h;
                     self.k1 = k7;
                 }
             }
             self.dense = Some(dense);
-            self.dense_end = self.tau;
-            return check_finite(self.tau, &self.y);
+            self.dense_end = self.t_sol;
+            return check_finite(self.t_sol, &self.y);
         }
     }
 
@@ -283,17 +282,15 @@ impl<const N: usize, S: OdeSystem<N>> Integrator<N> for Dopri5<'_, N, S> {
                 reached: self.out_tau,
             });
         }
-        while self.tau < tau_target {
+        while self.t_sol < tau_target {
             self.step()?;
         }
         self.out_tau = tau_target;
-        if self.tau == tau_target {
+        if self.t_sol == tau_target {
             return Ok(self.y);
         }
         match &self.dense {
-            Some(d) if tau_target >= d.t0 && tau_target <= self.dense_end => {
-                Ok(d.eval(tau_target))
-            }
+            Some(d) if tau_target >= d.t0 && tau_target <= self.dense_end => Ok(d.eval(tau_target)),
             _ => Ok(self.y),
         }
     }

@@ -37,8 +37,7 @@ pub(crate) fn check_finite<const N: usize>(tau: f64, y: &[f64; N]) -> Result<(),
     let mut worst = 0;
     for (i, v) in y.iter().enumerate() {
         let a = v.abs();
-        // `!(a <= max)` also catches NaN.
-        if !(a <= max_abs) {
+        if a.is_nan() || a > max_abs {
             max_abs = a;
             worst = i;
         }
