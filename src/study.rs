@@ -138,6 +138,14 @@ impl Prepared {
     }
 }
 
+fn continue_unless(stop: &AtomicBool) -> ControlFlow<()> {
+    if stop.load(Ordering::Relaxed) {
+        ControlFlow::Break(())
+    } else {
+        ControlFlow::Continue(())
+    }
+}
+
 /// What one pass over a run produced.
 #[derive(Debug, Clone)]
 pub struct Collected {
@@ -175,11 +183,7 @@ pub fn run(
                 csv_error = Some(e);
                 return ControlFlow::Break(());
             }
-            if stop.load(Ordering::Relaxed) {
-                ControlFlow::Break(())
-            } else {
-                ControlFlow::Continue(())
-            }
+            continue_unless(stop)
         })
         .map_err(|source| StudyError::Simulation {
             origin: prepared.design.origin.clone(),

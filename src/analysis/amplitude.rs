@@ -82,8 +82,6 @@ pub struct Summary {
     pub separated_fraction: [f64; 5],
     /// Fraction of the window each element is on its back side.
     pub back_fraction: [f64; 5],
-    /// Largest mesh forces in the window (N).
-    pub max_mesh_force_n: [f64; 2],
     /// Largest |x| over the whole run, including the start-up (m): the start-up peak.
     pub startup_peak_m: [f64; 7],
 }
@@ -95,7 +93,6 @@ pub struct RunningSummary {
     acc: [Accumulator; 7],
     separated: [u64; 5],
     back: [u64; 5],
-    max_force: [f64; 2],
     peak: [f64; 7],
 }
 
@@ -107,7 +104,6 @@ impl RunningSummary {
             acc: [Accumulator::new(); 7],
             separated: [0; 5],
             back: [0; 5],
-            max_force: [f64::NEG_INFINITY; 2],
             peak: [0.0; 7],
         }
     }
@@ -123,24 +119,26 @@ impl RunningSummary {
             r.x_m[3],
             r.x_m[4],
         ];
+        self.push_values(r.t_s, v, &r.contact);
+    }
+
+    /// Adds one output given as δ1, δ2, x1, x2, x4, x5, x6 (m) and the contact states.
+    pub fn push_values(&mut self, t_s: f64, v: [f64; 7], contact: &[Contact; 5]) {
         for (p, x) in self.peak.iter_mut().zip(v) {
             *p = p.max(x.abs());
         }
-        if r.t_s < self.window_start_s {
+        if t_s < self.window_start_s {
             return;
         }
         for (a, x) in self.acc.iter_mut().zip(v) {
             a.push(x);
         }
-        for (k, c) in r.contact.iter().enumerate() {
+        for (k, c) in contact.iter().enumerate() {
             match c {
                 Contact::Separated => self.separated[k] += 1,
                 Contact::Back => self.back[k] += 1,
                 Contact::Drive => {}
             }
-        }
-        for j in 0..2 {
-            self.max_force[j] = self.max_force[j].max(r.mesh_force_n[j]);
         }
     }
 
@@ -154,7 +152,6 @@ impl RunningSummary {
             dof: self.acc.map(|a| a.amplitude()),
             separated_fraction: frac(&self.separated),
             back_fraction: frac(&self.back),
-            max_mesh_force_n: self.max_force,
             startup_peak_m: self.peak,
         }
     }

@@ -9,6 +9,6 @@ mod options;
 mod run;
 
 pub use options::{IntegratorKind, SimOptions, SimulationError};
-pub use run::{Outcome, RunReport, Simulation};
+pub use run::{Outcome, Output, RunReport, Simulation};
 
 pub use crate::model::Response;

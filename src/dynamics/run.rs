@@ -5,7 +5,7 @@ use std::ops::ControlFlow;
 use super::{IntegratorKind, SimOptions, SimulationError};
 use crate::analysis::natural_frequencies_rad_s;
 use crate::design::Joint;
-use crate::model::{Model, Response};
+use crate::model::{Contact, Model, Response};
 use crate::solver::{Dopri5, Dopri5Options, Integrator, OdeSystem, Rk4, SolverStats};
 
 /// RK4's stability limit on the imaginary axis is 2√2 ≈ 2.83 per unit frequency; keep a margin.
@@ -31,6 +31,47 @@ pub struct RunReport {
     pub outputs: usize,
     /// Solver work.
     pub stats: SolverStats,
+}
+
+/// One output of a run: the full reduced state at τ (14 components; x̄6 = x̄5 when rigid).
+#[derive(Debug, Clone, Copy)]
+pub struct Output<'a> {
+    /// Dimensionless time.
+    pub tau: f64,
+    /// The reduced state.
+    pub state: [f64; 14],
+    model: &'a Model,
+}
+
+impl Output<'_> {
+    /// Physical time (s).
+    pub fn t_s(&self) -> f64 {
+        self.tau / self.model.physical.omega_n_rad_s()
+    }
+
+    /// Every observable in SI units.
+    pub fn response(&self) -> Response {
+        self.model.response(self.tau, &self.state)
+    }
+
+    /// δ1, δ2, x1, x2, x4, x5, x6 (m).
+    pub fn displacements_m(&self) -> [f64; 7] {
+        let b = self.model.physical.length_scale_m();
+        std::array::from_fn(|i| self.state[i] * b)
+    }
+
+    /// Contact state of mesh 1, mesh 2, bearings 1, 2, 4.
+    pub fn contacts(&self) -> [Contact; 5] {
+        let d = &self.model.dimless;
+        let y = &self.state;
+        [
+            Contact::of(y[0], d.beta_mesh[0]),
+            Contact::of(y[1], d.beta_mesh[1]),
+            Contact::of(y[2] - y[5], d.beta_b[0]),
+            Contact::of(y[3] - y[5], d.beta_b[1]),
+            Contact::of(y[4] - y[5], d.beta_b[2]),
+        ]
+    }
 }
 
 /// A validated simulation of one model.
@@ -166,10 +207,19 @@ impl Simulation {
         (self.steps / self.opts.every as u64) as usize + 1
     }
 
-    /// Runs, handing every output to `observer`, which may return `Break` to stop.
+    /// Runs, handing every output's [`Response`] to `observer`, which may return `Break` to stop.
     pub fn run(
         &self,
         mut observer: impl FnMut(&Response) -> ControlFlow<()>,
+    ) -> Result<RunReport, SimulationError> {
+        self.run_states(|o| observer(&o.response()))
+    }
+
+    /// Runs, handing every output's state to `observer`; the SI [`Response`] is computed only
+    /// when the observer asks for it ([`Output::response`]), which keeps summaries cheap.
+    pub fn run_states(
+        &self,
+        mut observer: impl FnMut(&Output<'_>) -> ControlFlow<()>,
     ) -> Result<RunReport, SimulationError> {
         let y0 = self.model.initial_state(self.opts.init);
         match self.model.joint() {
@@ -204,7 +254,7 @@ impl Simulation {
         sys: &S,
         y0: [f64; N],
         widen: impl Fn(&[f64; N]) -> [f64; 14],
-        observer: &mut impl FnMut(&Response) -> ControlFlow<()>,
+        observer: &mut impl FnMut(&Output<'_>) -> ControlFlow<()>,
     ) -> Result<RunReport, SimulationError> {
         let h = self.opts.dt_tau;
         match self.opts.integrator {
@@ -231,12 +281,18 @@ impl Simulation {
         integ: &mut impl Integrator<N>,
         y0: [f64; N],
         widen: impl Fn(&[f64; N]) -> [f64; 14],
-        observer: &mut impl FnMut(&Response) -> ControlFlow<()>,
+        observer: &mut impl FnMut(&Output<'_>) -> ControlFlow<()>,
     ) -> Result<RunReport, SimulationError> {
         let every = self.opts.every as u64;
         let h = self.opts.dt_tau;
         let mut outputs = 1;
-        if observer(&self.model.response(0.0, &widen(&y0))).is_break() {
+        let model = &self.model;
+        let output = |tau: f64, y: &[f64; N]| Output {
+            tau,
+            state: widen(y),
+            model,
+        };
+        if observer(&output(0.0, &y0)).is_break() {
             return Ok(RunReport {
                 outcome: Outcome::StoppedByObserver,
                 outputs,
@@ -255,7 +311,7 @@ impl Simulation {
                     stats: integ.stats(),
                 })?;
             outputs += 1;
-            if observer(&self.model.response(tau, &widen(&y))).is_break() {
+            if observer(&output(tau, &y)).is_break() {
                 return Ok(RunReport {
                     outcome: Outcome::StoppedByObserver,
                     outputs,

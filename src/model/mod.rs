@@ -31,6 +31,7 @@ pub struct Model {
     pub physical: Physical,
     /// Dimensionless coefficients.
     pub dimless: Dimensionless,
+    excitation: Excitation,
 }
 
 impl Model {
@@ -38,7 +39,11 @@ impl Model {
     pub fn new(params: &DesignParams, joint: Joint, masses: Option<MassOverride>) -> Self {
         let physical = Physical::new(params, joint, masses);
         let dimless = Dimensionless::new(&physical);
-        Self { physical, dimless }
+        Self {
+            excitation: Excitation::new(&dimless),
+            physical,
+            dimless,
+        }
     }
 
     /// The joint in use.
@@ -47,8 +52,8 @@ impl Model {
     }
 
     /// The time-varying terms.
-    pub fn excitation(&self) -> Excitation {
-        Excitation::new(&self.dimless)
+    pub fn excitation(&self) -> &Excitation {
+        &self.excitation
     }
 
     /// The flexible-joint ODE system.

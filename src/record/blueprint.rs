@@ -8,6 +8,7 @@ use rerun::blueprint::{
 use rerun::blueprint::components::PanelState;
 
 use super::{Layout, RecordedRun};
+use crate::geometry::Body;
 
 /// Playback speed so that the whole run plays in about 20 s of wall time.
 fn playback_speed(runs: &[RecordedRun<'_>]) -> f64 {
@@ -18,10 +19,24 @@ fn playback_speed(runs: &[RecordedRun<'_>]) -> f64 {
     (duration / 20.0).max(1e-6)
 }
 
+/// Whether a housing part is cut away in the 3D view: the cover and everything on the front
+/// wall (the side the default camera looks from), so that the gears inside are visible.
+pub(crate) fn is_cut_away(part_name: &str) -> bool {
+    part_name == "wall_top" || part_name == "wall_front" || part_name.ends_with("_front") || part_name.starts_with("rib_front")
+}
+
 fn view_3d(run: &RecordedRun<'_>, magnify: f64) -> ContainerLike {
     let name = run.design.name();
-    Spatial3DView::new(format!("{name}: vertical motion ×{magnify}"))
+    let mut contents = vec!["+ $origin/**".to_string()];
+    contents.extend(
+        run.machine
+            .parts_of(Body::Housing)
+            .filter(|p| is_cut_away(&p.name))
+            .map(|p| format!("- $origin/housing/{}", p.name)),
+    );
+    Spatial3DView::new(format!("{name}: vertical motion ×{magnify}, front wall cut away"))
         .with_origin(format!("/{name}/machine"))
+        .with_contents(contents)
         .into()
 }
 
@@ -92,6 +107,7 @@ pub(super) fn blueprint(layout: Layout, runs: &[RecordedRun<'_>], magnify: f64) 
         .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
         .with_time_panel(
             TimePanel::new()
+                .with_state(PanelState::Collapsed)
                 .with_timeline("sim_time")
                 .with_playback_speed(playback_speed(runs)),
         )

@@ -28,7 +28,8 @@ pub(super) fn log_notes(
     let _ = writeln!(
         md,
         "**Vertical displacements are drawn ×{magnify}** (they are microns); gear rotations \
-         are true: nominal rotation plus vibratory angle. Scrub the `sim_time` timeline; \
+         are true: nominal rotation plus vibratory angle. The box's front wall and cover are cut \
+         away in the 3D view so the gears show (tick them on in the blueprint panel). Scrub the `sim_time` timeline; \
          the `tau` timeline is each design's own dimensionless time τ = ω_n t (shown in \"s\").\n"
     );
     for r in runs {
