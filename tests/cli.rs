@@ -598,7 +598,15 @@ fn negative_duration_with_a_space_names_the_rule() {
     let save = save.to_str().expect("utf-8 path");
     let run = geardyn(
         dir.path(),
-        &["simulate", "--design", "ordinary", "--save", save, "--duration", "-1"],
+        &[
+            "simulate",
+            "--design",
+            "ordinary",
+            "--save",
+            save,
+            "--duration",
+            "-1",
+        ],
     );
     assert_exit(&run, 2, "--duration -1");
     assert_has(&run.stderr, "a time in seconds > 0", "names the rule");

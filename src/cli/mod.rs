@@ -44,10 +44,12 @@ fn exit_code(e: &anyhow::Error) -> u8 {
         }
         let output = cause
             .downcast_ref::<geardyn::output::OutputError>()
-            .or_else(|| match cause.downcast_ref::<geardyn::record::RecordError>() {
-                Some(geardyn::record::RecordError::Output(o)) => Some(o),
-                _ => None,
-            });
+            .or_else(
+                || match cause.downcast_ref::<geardyn::record::RecordError>() {
+                    Some(geardyn::record::RecordError::Output(o)) => Some(o),
+                    _ => None,
+                },
+            );
         if matches!(output, Some(geardyn::output::OutputError::Create { .. })) {
             return EXIT_BAD_INPUT;
         }

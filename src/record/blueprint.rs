@@ -22,7 +22,10 @@ fn playback_speed(runs: &[RecordedRun<'_>]) -> f64 {
 /// Whether a housing part is cut away in the 3D view: the cover and everything on the front
 /// wall (the side the default camera looks from), so that the gears inside are visible.
 pub(crate) fn is_cut_away(part_name: &str) -> bool {
-    part_name == "wall_top" || part_name == "wall_front" || part_name.ends_with("_front") || part_name.starts_with("rib_front")
+    part_name == "wall_top"
+        || part_name == "wall_front"
+        || part_name.ends_with("_front")
+        || part_name.starts_with("rib_front")
 }
 
 fn view_3d(run: &RecordedRun<'_>, magnify: f64) -> ContainerLike {
@@ -34,10 +37,12 @@ fn view_3d(run: &RecordedRun<'_>, magnify: f64) -> ContainerLike {
             .filter(|p| is_cut_away(&p.name))
             .map(|p| format!("- $origin/housing/{}", p.name)),
     );
-    Spatial3DView::new(format!("{name}: vertical motion ×{magnify}, front wall cut away"))
-        .with_origin(format!("/{name}/machine"))
-        .with_contents(contents)
-        .into()
+    Spatial3DView::new(format!(
+        "{name}: vertical motion ×{magnify}, front wall cut away"
+    ))
+    .with_origin(format!("/{name}/machine"))
+    .with_contents(contents)
+    .into()
 }
 
 fn plot(title: &str, runs: &[RecordedRun<'_>], series: &[&str]) -> ContainerLike {

@@ -1,0 +1,130 @@
+//! Geometry masses flowing into the model, divergence detection, and interrupted runs.
+mod common;
+use common::{params, rel};
+use geardyn::design::{Design, Joint, MassSource};
+use geardyn::dynamics::{SimOptions, SimulationError};
+use geardyn::geometry::gear_set_mass;
+use geardyn::model::{InitialCondition, Model};
+use geardyn::solver::{Integrator, Rk4, Stop};
+use geardyn::study::{Prepared, StudyError};
+
+/// `mass_source = "geometry"` makes the model use the meshes' gear masses and inertias: the
+/// derived ω_n is the one computed by hand from those inertias, and it differs from the file's.
+#[test]
+fn geometry_masses_flow_into_the_model() {
+    let mut p = params("composite-gears");
+    let file_design = Design::from_params(p.clone(), "test").unwrap();
+    p.mass_source = MassSource::Geometry;
+    let geo_design = Design::from_params(p.clone(), "test").unwrap();
+    let from_file = Prepared::new(&file_design, SimOptions::default()).unwrap();
+    let from_geo = Prepared::new(&geo_design, SimOptions::default()).unwrap();
+    let m = gear_set_mass(&from_geo.machine);
+    let phys = &from_geo.model().physical;
+    assert_eq!(phys.gear_mass_kg, m.gear_mass_kg);
+    assert_eq!(phys.inertia_kg_m2, m.gear_polar_inertia_kg_m2);
+    // ω_n = sqrt(k_m1 / m_e1), 1/m_e1 = r1²/I1 + r2²/(I2 + I3), from the meshes' inertias.
+    let (r1, r2) = (0.02125, 0.13125);
+    let i = m.gear_polar_inertia_kg_m2;
+    let me1 = 1.0 / (r1 * r1 / i[0] + r2 * r2 / (i[1] + i[2]));
+    let wn = (p.mesh.stiffness_n_per_m[0] / me1).sqrt();
+    assert!(rel(phys.omega_n_rad_s(), wn) < 1e-12);
+    // Solid discs of these sizes are heavier than the paper's lumped masses: ω_n falls.
+    assert!(phys.omega_n_rad_s() < 0.9 * from_file.model().physical.omega_n_rad_s());
+}
+
+/// An unstable step is refused before the run, and if forced on the integrator it is caught as
+/// divergence with the time and the offending component.
+#[test]
+fn an_unstable_step_is_refused_and_divergence_is_reported() {
+    let d = Design::builtin("ordinary").unwrap();
+    let err = Prepared::new(
+        &d,
+        SimOptions {
+            dt_tau: 2.5,
+            ..SimOptions::default()
+        },
+    )
+    .unwrap_err();
+    assert!(matches!(
+        err,
+        StudyError::Simulation {
+            source: SimulationError::StepTooLarge { .. },
+            ..
+        }
+    ));
+    let m = Model::new(&d.params, Joint::Flexible, None);
+    let sys = m.flexible();
+    let mut rk = Rk4::new(&sys, 0.0, m.initial_state(InitialCondition::Rest), 4.0);
+    match rk.advance_to(1e6) {
+        Err(Stop::Diverged { tau, state, .. }) => {
+            assert!(tau > 0.0 && tau < 1e6, "tau {tau}");
+            assert_eq!(state.len(), 14);
+        }
+        other => panic!("expected divergence, got {other:?}"),
+    }
+}
+
+/// Ctrl-C (SIGINT) during a long run finishes the recording with what was simulated: the file
+/// is complete and valid, exit code 130, and no temporary file is left.
+#[test]
+fn an_interrupted_run_leaves_a_valid_recording() {
+    let dir = tempfile::tempdir().unwrap();
+    let save = dir.path().join("long.rrd");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_geardyn"))
+        .args([
+            "simulate",
+            "--design",
+            "ordinary",
+            "--duration",
+            "3",
+            "--save",
+        ])
+        .arg(&save)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until the run has reserved its temporary file, then interrupt it.
+    let started = (0..200).any(|_| {
+        std::thread::sleep(std::time::Duration::from_millis(25));
+        std::fs::read_dir(dir.path()).unwrap().any(|e| {
+            e.unwrap()
+                .file_name()
+                .to_string_lossy()
+                .contains(".partial-")
+        })
+    });
+    assert!(started, "the run never reserved its output");
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let status = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(save.is_file(), "no recording after the interrupt: {stderr}");
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".partial-"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    let has_rerun = std::env::var_os("PATH")
+        .is_some_and(|p| std::env::split_paths(&p).any(|d| d.join("rerun").is_file()));
+    if has_rerun {
+        let verify = std::process::Command::new("rerun")
+            .args(["rrd", "verify"])
+            .arg(&save)
+            .output()
+            .unwrap();
+        assert!(
+            verify.status.success(),
+            "{}",
+            String::from_utf8_lossy(&verify.stderr)
+        );
+    } else {
+        eprintln!("note: `rerun` not on PATH; skipped `rerun rrd verify`");
+    }
+}
