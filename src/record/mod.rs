@@ -124,7 +124,7 @@ pub fn write_recording(
     for run in runs {
         scene::log_machine(&rec, run)?;
         scene::log_motion(&rec, run, magnify)?;
-        series::log_series(&rec, run)?;
+        series::log_series(&rec, run, layout)?;
     }
     notes::log_notes(&rec, runs, magnify, title)?;
     notes::log_properties(&rec, runs, magnify)?;

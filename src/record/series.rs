@@ -2,7 +2,17 @@
 
 use rerun::{RecordingStream, TimeColumn};
 
-use super::{RecordError, RecordedRun};
+use super::{Layout, RecordError, RecordedRun};
+
+/// Distinct colours for the signals of one plot (single-design recordings).
+const SIGNAL_COLORS: [[u8; 3]; 6] = [
+    [70, 130, 220],
+    [235, 150, 40],
+    [60, 185, 110],
+    [220, 70, 80],
+    [160, 110, 220],
+    [40, 190, 200],
+];
 use crate::model::Response;
 
 /// One plotted signal: entity under `/{design}/series/`, label, and how to read it.
@@ -198,11 +208,22 @@ pub fn signal_paths() -> impl Iterator<Item = &'static str> {
 }
 
 /// Sends every signal of the run.
-pub(super) fn log_series(rec: &RecordingStream, run: &RecordedRun<'_>) -> Result<(), RecordError> {
+///
+/// With one design (`Layout::Single`) each signal of a plot gets its own colour; when designs
+/// are compared, every signal of a design takes the design's colour.
+pub(super) fn log_series(
+    rec: &RecordingStream,
+    run: &RecordedRun<'_>,
+    layout: Layout,
+) -> Result<(), RecordError> {
     let name = run.design.name();
-    let [r, g, b] = run.color;
-    let color = rerun::Color::from_rgb(r, g, b);
-    for s in SIGNALS {
+    for (index, s) in SIGNALS.iter().enumerate() {
+        // Consecutive signals differ in colour, also across groups shown in one plot.
+        let [r, g, b] = match layout {
+            Layout::Single => SIGNAL_COLORS[index % SIGNAL_COLORS.len()],
+            Layout::Compare => run.color,
+        };
+        let color = rerun::Color::from_rgb(r, g, b);
         let path = format!("/{name}/series/{}", s.path);
         let label = if s.unit.is_empty() {
             format!("{name}: {}", s.label)
