@@ -1,0 +1,83 @@
+//! The examples build (cargo builds them before the tests) and run, printing real numbers.
+use std::path::PathBuf;
+use std::process::Command;
+
+/// `target/<profile>/examples/NAME`, next to this test's `deps` folder.
+fn example(name: &str) -> PathBuf {
+    let exe = std::env::current_exe().expect("test executable path");
+    let profile_dir = exe
+        .parent()
+        .and_then(|deps| deps.parent())
+        .expect("target/<profile>/deps");
+    profile_dir.join("examples").join(name)
+}
+
+fn run(name: &str, args: &[&str]) -> String {
+    let out = Command::new(example(name))
+        .args(args)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run example {name}: {e}"));
+    assert!(
+        out.status.success(),
+        "{name} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// The first number after `marker` on the line that contains it.
+fn number_after(text: &str, marker: &str) -> f64 {
+    let line = text
+        .lines()
+        .find(|l| l.contains(marker))
+        .unwrap_or_else(|| panic!("no `{marker}` in:\n{text}"));
+    let rest = &line[line.find(marker).map_or(0, |i| i + marker.len())..];
+    rest.split_whitespace()
+        .find_map(|w| {
+            w.trim_matches(|c: char| c == ',' || c == '[')
+                .parse::<f64>()
+                .ok()
+        })
+        .unwrap_or_else(|| panic!("no number after `{marker}` in `{line}`"))
+}
+
+/// Both integrators give the same box amplitude for the design built in code.
+#[test]
+fn custom_design_runs_and_its_integrators_agree() {
+    let out = run("custom_design", &[]);
+    let rk4 = number_after(&out, "Rk4: box x5 peak-to-peak");
+    let dp = number_after(&out, "Dopri5: box x5 peak-to-peak");
+    assert!(rk4 > 0.1 && rk4 < 100.0, "{out}");
+    assert!((rk4 - dp).abs() < 1e-3 * rk4, "{rk4} vs {dp}");
+}
+
+/// The sweep prints one row per speed with a positive transmission error.
+#[test]
+fn speed_sweep_prints_a_row_per_speed() {
+    let out = run("speed_sweep", &[]);
+    let rows: Vec<Vec<f64>> = out
+        .lines()
+        .skip(1)
+        .map(|l| {
+            l.split_whitespace()
+                .filter_map(|w| w.parse().ok())
+                .collect()
+        })
+        .collect();
+    assert_eq!(rows.len(), 8, "{out}");
+    assert!(rows.iter().all(|r| r.len() == 4 && r[2] > 0.0), "{out}");
+    // Ω_e1 grows in proportion to the speed.
+    assert!((rows[7][1] / rows[0][1] - rows[7][0] / rows[0][0]).abs() < 1e-3);
+}
+
+/// The recording example writes a file and reports the lightweight box moving least.
+#[test]
+fn own_recording_writes_a_file() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("three.rrd");
+    let out = run("own_recording", &[path.to_str().expect("utf-8")]);
+    assert!(path.is_file(), "{out}");
+    let ord = number_after(&out, "ordinary: box x5 peak-to-peak");
+    let light = number_after(&out, "lightweight: box x5 peak-to-peak");
+    assert!(light < ord, "{out}");
+}
