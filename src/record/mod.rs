@@ -118,7 +118,8 @@ pub fn write_recording(
         Sink::File(file) => (builder.save(file.temp_path())?, Some(file)),
         Sink::Viewer => (builder.spawn()?, None),
     };
-    // Reproducible files: no wall-clock time column.
+    // No wall-clock `log_time` column: the data columns of two runs are identical (the
+    // recording id and start time in the properties still differ).
     rec.set_log_time_enabled(false);
     scene::log_coordinates(&rec, runs)?;
     for run in runs {

@@ -52,14 +52,10 @@ pub(super) fn log_machine(rec: &RecordingStream, run: &RecordedRun<'_>) -> Resul
             .with_vertex_normals(part.normals().iter().copied())
             .with_albedo_factor(rerun::Rgba32::from_unmultiplied_rgba(r, g, b, 255));
         let path = format!("{}/{}", body_path(name, part.body), part.name);
-        rec.log_static(path.clone(), &mesh)?;
-        rec.log_static(
-            path,
-            &rerun::AnyValues::default().with_component::<rerun::components::Text>(
-                "material",
-                [part.material.display_name()],
-            ),
-        )?;
+        let material = rerun::AnyValues::default()
+            .with_component::<rerun::components::Text>("material", [part.material.display_name()]);
+        // Mesh and material in one static chunk.
+        rec.log_static(path, &[&mesh as &dyn rerun::AsComponents, &material])?;
     }
     Ok(())
 }
