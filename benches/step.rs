@@ -8,7 +8,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use geardyn::design::{Design, Joint};
 use geardyn::dynamics::{IntegratorKind, SimOptions};
 use geardyn::model::{InitialCondition, Model};
-use geardyn::record::{self, Layout, RecordedRun, Sink};
+use geardyn::record::{self, Layout, Sink};
 use geardyn::solver::{Dopri5, Dopri5Options, Integrator, Rk4};
 use geardyn::study::{self, Prepared};
 
@@ -101,21 +101,7 @@ fn recording(c: &mut Criterion) {
     g.sample_size(10);
     g.bench_function("save_compare_0.05s", |b| {
         b.iter(|| {
-            let runs: Vec<RecordedRun<'_>> = prepared
-                .iter()
-                .zip(&collected)
-                .enumerate()
-                .map(|(i, (p, c))| RecordedRun {
-                    design: &p.design,
-                    model: p.model(),
-                    machine: &p.machine,
-                    samples: &c.samples,
-                    motion_stride: c.samples.len().div_ceil(4000),
-                    summary: &c.summary,
-                    options: p.simulation.options(),
-                    color: record::design_color(p.design.name(), i),
-                })
-                .collect();
+            let runs = record::recorded_runs(&prepared, &collected);
             let sink = Sink::file(&path).expect("writable");
             record::write_recording(sink, Layout::Compare, &runs, 200.0, "bench").expect("written")
         })

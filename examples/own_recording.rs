@@ -8,7 +8,7 @@ use std::sync::atomic::AtomicBool;
 
 use geardyn::design::Design;
 use geardyn::dynamics::SimOptions;
-use geardyn::record::{self, Layout, RecordedRun, Sink};
+use geardyn::record::{self, Layout, Sink};
 use geardyn::study::{self, Prepared};
 
 fn main() -> anyhow::Result<()> {
@@ -28,21 +28,7 @@ fn main() -> anyhow::Result<()> {
         .iter()
         .map(|p| study::run(p, p.series_stride(), None, &stop))
         .collect::<Result<Vec<_>, _>>()?;
-    let runs: Vec<RecordedRun<'_>> = prepared
-        .iter()
-        .zip(&collected)
-        .enumerate()
-        .map(|(i, (p, c))| RecordedRun {
-            design: &p.design,
-            model: p.model(),
-            machine: &p.machine,
-            samples: &c.samples,
-            motion_stride: c.samples.len().div_ceil(2000).max(1),
-            summary: &c.summary,
-            options: p.simulation.options(),
-            color: record::design_color(p.design.name(), i),
-        })
-        .collect();
+    let runs = record::recorded_runs(&prepared, &collected);
     let magnify = record::auto_magnification(&runs);
     let written = record::write_recording(
         Sink::file(&path)?,

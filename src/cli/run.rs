@@ -13,7 +13,7 @@ use geardyn::design::Design;
 use geardyn::dynamics::{Outcome, SimOptions};
 use geardyn::model::ELEMENT_NAMES;
 use geardyn::output::TextOutput;
-use geardyn::record::{self, Layout, RecordedRun, Sink};
+use geardyn::record::{self, Layout, Sink};
 use geardyn::study::{self, Collected, Prepared};
 
 use super::args::{BadArgument, CompareArgs, RunArgs, SimulateArgs};
@@ -135,21 +135,7 @@ fn write_record(
     magnify: Option<f64>,
     title: &str,
 ) -> anyhow::Result<()> {
-    let runs: Vec<RecordedRun<'_>> = prepared
-        .iter()
-        .zip(collected)
-        .enumerate()
-        .map(|(i, (p, c))| RecordedRun {
-            design: &p.design,
-            model: p.model(),
-            machine: &p.machine,
-            samples: &c.samples,
-            motion_stride: c.samples.len().div_ceil(4000).max(1),
-            summary: &c.summary,
-            options: p.simulation.options(),
-            color: record::design_color(p.design.name(), i),
-        })
-        .collect();
+    let runs = record::recorded_runs(prepared, collected);
     let magnify = magnify.unwrap_or_else(|| record::auto_magnification(&runs));
     let start = Instant::now();
     let written = record::write_recording(sink, layout, &runs, magnify, title)
@@ -175,11 +161,19 @@ fn load(name: &str) -> anyhow::Result<Design> {
     Ok(Design::resolve(name)?)
 }
 
+/// Prints the design's warnings (legal but suspicious values) to stderr; the run goes on.
+fn print_warnings(p: &Prepared) {
+    for w in geardyn::dynamics::warnings(&p.simulation) {
+        eprintln!("warning: {}", p.design.locate(w));
+    }
+}
+
 /// `geardyn simulate`.
 pub fn simulate(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     let design = load(&a.design)?;
     let magnify = check_magnify(a.run.magnify)?;
     let prepared = Prepared::new(&design, options(&a.run, a.every))?;
+    print_warnings(&prepared);
     // Every output is reserved before the run, so a bad path fails in a second, not after it.
     let mut csv = match &a.csv {
         Some(path) => Some(TextOutput::create(path).context("creating the CSV")?),
@@ -263,6 +257,7 @@ pub fn compare(a: CompareArgs) -> anyhow::Result<ExitCode> {
         .iter()
         .map(|d| Prepared::new(d, opts))
         .collect::<Result<Vec<_>, _>>()?;
+    prepared.iter().for_each(print_warnings);
     let names: Vec<&str> = designs.iter().map(Design::name).collect();
     let sink = sink(
         &a.run.save,

@@ -23,6 +23,7 @@ use crate::dynamics::SimOptions;
 use crate::geometry::Machine;
 use crate::model::{Model, Response};
 use crate::output::AtomicFile;
+use crate::study::{Collected, Prepared};
 
 /// The Rerun application id of every geardyn recording (blueprints are bound to it).
 pub const APP_ID: &str = "geardyn";
@@ -46,6 +47,40 @@ pub struct RecordedRun<'a> {
     pub options: &'a SimOptions,
     /// The design's colour in plots.
     pub color: [u8; 3],
+}
+
+/// About this many transform rows per body: smooth playback at the blueprint's speed without
+/// bloating the file (series keep every sample).
+pub const MOTION_FRAMES: usize = 4000;
+
+impl<'a> RecordedRun<'a> {
+    /// The run of a prepared design, as recorded by `geardyn simulate` and `compare`;
+    /// `index` picks the colour of a design that has none of its own.
+    pub fn from_study(prepared: &'a Prepared, collected: &'a Collected, index: usize) -> Self {
+        Self {
+            design: &prepared.design,
+            model: prepared.model(),
+            machine: &prepared.machine,
+            samples: &collected.samples,
+            motion_stride: collected.samples.len().div_ceil(MOTION_FRAMES).max(1),
+            summary: &collected.summary,
+            options: prepared.simulation.options(),
+            color: design_color(prepared.design.name(), index),
+        }
+    }
+}
+
+/// The runs of several prepared designs, in order.
+pub fn recorded_runs<'a>(
+    prepared: &'a [Prepared],
+    collected: &'a [Collected],
+) -> Vec<RecordedRun<'a>> {
+    prepared
+        .iter()
+        .zip(collected)
+        .enumerate()
+        .map(|(i, (p, c))| RecordedRun::from_study(p, c, i))
+        .collect()
 }
 
 /// Which layout the blueprint gives.
