@@ -70,7 +70,7 @@ fn an_unstable_step_is_refused_and_divergence_is_reported() {
 fn an_interrupted_run_leaves_a_valid_recording() {
     let dir = tempfile::tempdir().unwrap();
     let save = dir.path().join("long.rrd");
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_geardyn"))
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_geardyn"))
         .args([
             "simulate",
             "--design",
