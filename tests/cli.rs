@@ -170,22 +170,22 @@ const BAD_DESIGNS: &[BadDesign] = &[
     BadDesign {
         file: "negative-mass.toml",
         key: "gears.mass_kg[1]",
-        fragment: "`gears.mass_kg[1]` = -1.34 is out of range: must be a finite number > 0",
+        fragment: "line 15, column 19: `gears.mass_kg[1]` = -1.34 is out of range: must be a finite number > 0",
     },
     BadDesign {
         file: "zero-stiffness.toml",
         key: "ground.stiffness_n_per_m",
-        fragment: "`ground.stiffness_n_per_m` = 0 is out of range: must be a finite number > 0",
+        fragment: "line 44, column 21: `ground.stiffness_n_per_m` = 0 is out of range: must be a finite number > 0",
     },
     BadDesign {
         file: "negative-backlash.toml",
         key: "mesh.half_backlash_m[1]",
-        fragment: "`mesh.half_backlash_m[1]` = -0.0001 is out of range: must be a finite number >= 0",
+        fragment: "line 22, column 28: `mesh.half_backlash_m[1]` = -0.0001 is out of range: must be a finite number >= 0",
     },
     BadDesign {
         file: "nan-mass.toml",
         key: "box.mass_kg",
-        fragment: "`box.mass_kg` = NaN is out of range: must be a finite number > 0",
+        fragment: "line 34, column 11: `box.mass_kg` = NaN is out of range: must be a finite number > 0",
     },
     BadDesign {
         file: "string-for-number.toml",
@@ -193,9 +193,14 @@ const BAD_DESIGNS: &[BadDesign] = &[
         fragment: "line 48, column 20: invalid type: string \"20 N m\", expected f64",
     },
     BadDesign {
+        file: "huge-backlash.toml",
+        key: "mesh.half_backlash_m[0]",
+        fragment: "line 22, column 20: `mesh.half_backlash_m[0]` = 1e300 is out of range: must be a finite number >= 0, at most 1e12 (SI units)",
+    },
+    BadDesign {
         file: "epsilon-too-large.toml",
         key: "mesh.stiffness_variation[0]",
-        fragment: "`mesh.stiffness_variation[0]` = 1.5 is out of range: must be in [0, 1)",
+        fragment: "line 20, column 24: `mesh.stiffness_variation[0]` = 1.5 is out of range: must be in [0, 1)",
     },
     BadDesign {
         file: "too-few-teeth.toml",
@@ -377,6 +382,11 @@ fn simulate_csv_has_one_row_per_step_and_a_summary() {
         &["--csv", csv.to_str().unwrap(), "--every", "1"],
     );
     assert_exit(&run, 0, "simulate --csv");
+    assert!(
+        !run.stderr.contains("warning:"),
+        "no warning:\n{}",
+        run.stderr
+    );
     let (header, rows) = read_csv(&csv);
     assert!(
         header.starts_with(&format!("{CSV_FIRST_COLUMNS},")),
@@ -711,6 +721,11 @@ fn compare_two_designs_prints_both_summaries() {
         "peak-to-peak ratio lightweight / ordinary",
         "ratios",
     );
+    assert!(
+        !run.stderr.contains("warning:"),
+        "the built-in designs give no warning:\n{}",
+        run.stderr
+    );
     assert_eq!(entries(dir.path()), ["x.rrd"]);
 }
 
@@ -851,5 +866,99 @@ fn error_messages_are_not_repeated() {
         repeated.is_empty(),
         "said more than once:\n{}",
         repeated.join("\n")
+    );
+}
+
+/// A legal but suspicious design (the light load of MODEL.md 10: T1 = 0.2 N m, every shaft
+/// floats in its bearing clearance) runs to the end with exit 0, and stderr carries one warning
+/// per bearing with the file, the line and column of the clearance element and the key; in
+/// `compare` only that design is warned about.
+#[test]
+fn suspicious_design_warns_with_location_and_still_runs() {
+    let dir = tempdir();
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/designs/ordinary.toml"),
+    )
+    .unwrap();
+    let text = text
+        .replace("input_torque_n_m = 20.0", "input_torque_n_m = 0.2")
+        .replace("name = \"ordinary\"", "name = \"light-load\"");
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("half_clearance_m"))
+        .expect("the clearance line")
+        + 1;
+    let design = dir.path().join("light.toml");
+    std::fs::write(&design, &text).unwrap();
+    let design = design.to_str().unwrap();
+    let run = simulate(dir.path(), design, &[]);
+    assert_exit(&run, 0, "a design with warnings");
+    for (i, column) in [(0, 21), (1, 29), (2, 37)] {
+        assert_has(
+            &run.stderr,
+            &format!(
+                "warning: {design}: line {line}, column {column}: \
+                 `bearings.half_clearance_m[{i}]` = 0.00001 m: this is "
+            ),
+            "located warning",
+        );
+    }
+    assert_eq!(run.stderr.matches("warning:").count(), 3, "{}", run.stderr);
+    assert_has(
+        &run.stdout,
+        "light-load (flexible joint, Rk4",
+        "the run went on",
+    );
+    assert_eq!(entries(dir.path()), ["light.toml", "x.rrd"]);
+
+    let save = dir.path().join("c.rrd");
+    let run = geardyn(
+        dir.path(),
+        &[
+            "compare",
+            "--designs",
+            &format!("ordinary,{design}"),
+            "--save",
+            save.to_str().unwrap(),
+            "--duration",
+            DURATION,
+        ],
+    );
+    assert_exit(&run, 0, "compare with a warned design");
+    assert_eq!(run.stderr.matches("warning:").count(), 3, "{}", run.stderr);
+    assert_eq!(
+        run.stderr
+            .matches(&format!("warning: {design}: line {line}"))
+            .count(),
+        3,
+        "{}",
+        run.stderr
+    );
+}
+
+/// A step that under-resolves the mesh period is warned about (an option: no file location),
+/// with the step to use, and the run goes on.
+#[test]
+fn coarse_dt_tau_warns_and_still_runs() {
+    let dir = tempdir();
+    let run = simulate(dir.path(), "ordinary", &["--dt-tau", "0.25"]);
+    assert_exit(&run, 0, "--dt-tau 0.25");
+    assert_has(
+        &run.stderr,
+        "warning: built-in design `ordinary`: `--dt-tau` = 0.25 gives only 18.4 steps per \
+         period of the fastest mode",
+        "mode warning",
+    );
+    assert_has(
+        &run.stderr,
+        "warning: built-in design `ordinary`: `--dt-tau` = 0.25 gives only 83.8 steps per \
+         stage-1 mesh period (Ω_e1 = 0.3000)",
+        "mesh warning",
+    );
+    assert_has(&run.stderr, "use --dt-tau 0.2094 or less", "the advice");
+    assert_has(
+        &run.stdout,
+        "ordinary (flexible joint, Rk4",
+        "the run went on",
     );
 }

@@ -28,6 +28,17 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Simulate two or three designs under the same load and record them side by side.
     Compare(CompareArgs),
+    /// Parameter study: one design key over a list of values (or several designs), amplitudes
+    /// tabulated and time series overlaid.
+    Study(super::analyses::StudyArgs),
+    /// The analytic box response (m56, K_n, C_n) over the simulated rigid-joint box.
+    BoxResponse(super::analyses::BoxResponseArgs),
+    /// Speed sweep up and down: amplitude curves, bifurcation diagram, Poincaré section, spectrum.
+    Sweep(super::analyses::SweepArgs),
+    /// Vibrational resonance: Q over a (ω_H, ω_L) grid, per design (MODEL.md 8, Formula 13).
+    VrMap(super::resonance::VrMapArgs),
+    /// Vibrational resonance: Q over a list of F_H at fixed ω_H, ω_L (the resonance signature).
+    VrCurve(super::resonance::VrCurveArgs),
 }
 
 /// `geardyn designs ...`

@@ -1,7 +1,9 @@
 //! Argument parsing, dispatch, and the mapping of errors to exit codes.
 
+mod analyses;
 mod args;
 mod designs;
+mod resonance;
 mod run;
 
 use std::process::ExitCode;
@@ -22,6 +24,11 @@ pub fn main() -> ExitCode {
         Command::Designs(a) => designs::run(a),
         Command::Simulate(a) => run::simulate(a),
         Command::Compare(a) => run::compare(a),
+        Command::Study(a) => analyses::study(a),
+        Command::BoxResponse(a) => analyses::box_response(a),
+        Command::Sweep(a) => analyses::sweep_cmd(a),
+        Command::VrMap(a) => resonance::vr_map(a),
+        Command::VrCurve(a) => resonance::vr_curve(a),
     };
     match result {
         Ok(code) => code,

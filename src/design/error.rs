@@ -1,6 +1,26 @@
-//! Why a design could not be loaded or used.
+//! Why a design could not be loaded or used, and where in its file.
 
 use std::path::PathBuf;
+
+/// A position in a design file: 1-based line and column (the column counts characters).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Location {
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column, in characters.
+    pub column: usize,
+}
+
+impl std::fmt::Display for Location {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "line {}, column {}", self.line, self.column)
+    }
+}
+
+/// `line L, column C: ` for a known location, nothing otherwise (a design built in code).
+fn at(location: &Option<Location>) -> String {
+    location.map_or_else(String::new, |l| format!("{l}: "))
+}
 
 /// Errors in reading or checking a design. Each message names the source, the key and the fix.
 #[derive(Debug, thiserror::Error)]
@@ -24,10 +44,12 @@ pub enum DesignError {
         message: String,
     },
     /// A value is outside its physical range: set it inside the range given.
-    #[error("{origin}: `{key}` = {value} is out of range: {rule}")]
+    #[error("{origin}: {}`{key}` = {value} is out of range: {rule}", at(location))]
     OutOfRange {
         /// The file (or built-in design).
         origin: String,
+        /// Where the value stands in the file; `None` for a design built in code.
+        location: Option<Location>,
         /// The dotted key, with the element (e.g. `gears.mass_kg[2]`).
         key: String,
         /// The value found.

@@ -2,7 +2,8 @@
 
 use std::path::Path;
 
-use super::{DesignError, DesignParams};
+use super::spans::{Locations, location_of};
+use super::{DesignError, DesignParams, LocatedWarning, Location, Warning};
 
 /// The built-in designs: (name, TOML text).
 pub const BUILTIN: &[(&str, &str)] = &[
@@ -32,25 +33,66 @@ pub struct Design {
     pub origin: String,
     /// The parameters, validated.
     pub params: DesignParams,
+    /// Where each value stands in the file (empty for a design built in code).
+    locations: Locations,
 }
 
 impl Design {
-    /// Parses and validates a design from TOML text; `origin` names it in errors.
+    /// Parses and validates a design from TOML text; `origin` names it in errors, and a value
+    /// out of range is reported with its line and column.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, DesignError> {
         let params: DesignParams = toml::from_str(text).map_err(|e| DesignError::Parse {
             origin: origin.to_string(),
             message: describe_toml_error(text, &e),
         })?;
-        Self::from_params(params, origin)
+        let locations = Locations::of(text);
+        match super::validate::validate(&params, origin) {
+            Ok(()) => Ok(Self {
+                origin: origin.to_string(),
+                params,
+                locations,
+            }),
+            Err(DesignError::OutOfRange {
+                origin,
+                location: _,
+                key,
+                value,
+                rule,
+            }) => Err(DesignError::OutOfRange {
+                origin,
+                location: locations.get(&key),
+                key,
+                value,
+                rule,
+            }),
+            Err(e) => Err(e),
+        }
     }
 
-    /// Validates parameters built in code.
+    /// Validates parameters built in code (errors and warnings then carry no line numbers).
     pub fn from_params(params: DesignParams, origin: &str) -> Result<Self, DesignError> {
         super::validate::validate(&params, origin)?;
         Ok(Self {
             origin: origin.to_string(),
             params,
+            locations: Locations::default(),
         })
+    }
+
+    /// Where the value of a dotted key (`gears.mass_kg[1]`) stands in the design's file (a
+    /// table, e.g. `box`, at its header); `None` for a key the file does not contain (an option,
+    /// a defaulted key) or a design built in code.
+    pub fn location(&self, key: &str) -> Option<Location> {
+        self.locations.get(key)
+    }
+
+    /// A warning about this design, with its origin and the line and column of its key.
+    pub fn locate(&self, warning: Warning) -> LocatedWarning {
+        LocatedWarning {
+            origin: self.origin.clone(),
+            location: self.location(&warning.key),
+            warning,
+        }
     }
 
     /// A built-in design by name.
@@ -102,11 +144,9 @@ fn describe_toml_error(text: &str, e: &toml::de::Error) -> String {
     let msg = e.message().trim().to_string();
     match e.span() {
         Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            let line = before.matches('\n').count() + 1;
-            let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-            let src = text.lines().nth(line - 1).unwrap_or("").trim();
-            format!("line {line}, column {col}: {msg}\n    | {src}")
+            let at = location_of(text, span.start);
+            let src = text.lines().nth(at.line - 1).unwrap_or("").trim();
+            format!("{at}: {msg}\n    | {src}")
         }
         None => msg,
     }

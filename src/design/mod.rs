@@ -2,15 +2,19 @@
 //!
 //! The built-in designs live in `assets/designs/*.toml` and are embedded in the binary, so
 //! `--design ordinary` works from any folder; a user copies one, edits it and passes its path.
+//! Errors and warnings name the file, the dotted key and the line and column of its value.
 
 mod error;
 mod file;
 mod params;
+mod spans;
 mod validate;
+mod warnings;
 
-pub use error::DesignError;
+pub use error::{DesignError, Location};
 pub use file::{BUILTIN, Design, builtin_names};
 pub use params::{
     Bearings, Body, DesignParams, Gears, Interference, Joint, Load, MassSource, Meshes,
     SpringDamper,
 };
+pub use warnings::{LocatedWarning, Warning};

@@ -2,6 +2,27 @@
 
 use super::{DesignError, DesignParams};
 
+/// The largest magnitude of any SI value, and the smallest of a value that must be positive:
+/// far outside every real gearbox (stiffnesses are about 1e8, gaps 1e-5), and narrow enough that
+/// no product the model forms (forces k b, time scales sqrt(k / m), inertias m r²) overflows or
+/// underflows a float, so that every result is finite or the run reports why it is not.
+const MAX_MAGNITUDE: f64 = 1e12;
+/// See [`MAX_MAGNITUDE`].
+const MIN_POSITIVE: f64 = 1e-12;
+/// The smallest non-zero stage-1 half backlash (m), the model's length scale: motions of up to
+/// 0.1 m then stay below the solver's divergence limit of 1e8 length scales.
+const MIN_LENGTH_SCALE_M: f64 = 1e-9;
+
+/// A value as the message shows it: plainly, or in exponent form when very large or small (so
+/// that 1e300 is not written with 301 digits).
+fn number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-6..1e16).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 struct Checker<'a> {
     origin: &'a str,
 }
@@ -10,33 +31,46 @@ impl Checker<'_> {
     fn fail(&self, key: &str, value: f64, rule: &str) -> DesignError {
         DesignError::OutOfRange {
             origin: self.origin.to_string(),
+            location: None,
             key: key.to_string(),
-            value: format!("{value}"),
+            value: number(value),
             rule: rule.to_string(),
         }
     }
 
     fn positive(&self, key: &str, v: f64) -> Result<(), DesignError> {
-        if v.is_finite() && v > 0.0 {
+        if v.is_finite() && (MIN_POSITIVE..=MAX_MAGNITUDE).contains(&v) {
             Ok(())
         } else {
-            Err(self.fail(key, v, "must be a finite number > 0"))
+            Err(self.fail(
+                key,
+                v,
+                "must be a finite number > 0, from 1e-12 to 1e12 (SI units)",
+            ))
         }
     }
 
     fn non_negative(&self, key: &str, v: f64) -> Result<(), DesignError> {
-        if v.is_finite() && v >= 0.0 {
+        if v.is_finite() && (0.0..=MAX_MAGNITUDE).contains(&v) {
             Ok(())
         } else {
-            Err(self.fail(key, v, "must be a finite number >= 0"))
+            Err(self.fail(
+                key,
+                v,
+                "must be a finite number >= 0, at most 1e12 (SI units)",
+            ))
         }
     }
 
     fn finite(&self, key: &str, v: f64) -> Result<(), DesignError> {
-        if v.is_finite() {
+        if v.is_finite() && v.abs() <= MAX_MAGNITUDE {
             Ok(())
         } else {
-            Err(self.fail(key, v, "must be a finite number"))
+            Err(self.fail(
+                key,
+                v,
+                "must be a finite number, from -1e12 to 1e12 (SI units)",
+            ))
         }
     }
 
@@ -76,6 +110,7 @@ pub(super) fn validate(p: &DesignParams, origin: &str) -> Result<(), DesignError
     if !name_ok {
         return Err(DesignError::OutOfRange {
             origin: origin.to_string(),
+            location: None,
             key: "name".into(),
             value: format!("{:?}", p.name),
             rule: "1 to 64 ASCII letters, digits, `-` or `_` (it names the recording's entities)"
@@ -87,6 +122,7 @@ pub(super) fn validate(p: &DesignParams, origin: &str) -> Result<(), DesignError
         if !(5..=1000).contains(z) {
             return Err(DesignError::OutOfRange {
                 origin: origin.to_string(),
+                location: None,
                 key: format!("gears.teeth[{i}]"),
                 value: z.to_string(),
                 rule: "a tooth count from 5 to 1000".into(),
@@ -130,6 +166,17 @@ pub(super) fn validate(p: &DesignParams, origin: &str) -> Result<(), DesignError
         &m.half_backlash_m,
         Checker::non_negative,
     )?;
+    // b1 is the model's length scale (MODEL.md 4): the divergence limit and every
+    // dimensionless value are relative to it, so a tiny one makes any motion look divergent.
+    let b1 = m.half_backlash_m[0];
+    if b1 != 0.0 && b1 < MIN_LENGTH_SCALE_M {
+        return Err(c.fail(
+            "mesh.half_backlash_m[0]",
+            b1,
+            "must be 0 (no backlash) or at least 1e-9 m: the stage-1 half backlash is the \
+             model's length scale",
+        ));
+    }
     c.each(
         "mesh.transmission_error_m",
         &m.transmission_error_m,

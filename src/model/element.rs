@@ -4,9 +4,16 @@
 /// u - β above the gap, 0 inside it, u + β below it. Odd, continuous, slope 0 or 1.
 #[inline(always)]
 pub fn dead_zone(u: f64, beta: f64) -> f64 {
-    // u - clamp(u, -β, β): branch-free (min/max instructions), so contacts that open and
-    // close at random cost no mispredicted branches. NaN propagates.
-    u - u.max(-beta).min(beta)
+    // u - clamp(u, -β, β), branch-free so that contacts opening and closing at random cost no
+    // mispredicted branches. Written as two compare-selects rather than `u.max(-β).min(β)`:
+    // those selects are exactly x86 `maxsd`/`minsd` (4 instructions in all), whereas
+    // `f64::max`/`min` must return the non-NaN operand and cost a NaN fix-up of 5 more
+    // instructions each (20 dead zones per RK4 step). Same results bit for bit, signed zeros
+    // included; a NaN u passes both selects unchanged, so NaN still propagates.
+    let lo = -beta;
+    let c = if u < lo { lo } else { u };
+    let c = if c > beta { beta } else { c };
+    u - c
 }
 
 /// Where an element with a gap is: in contact on the drive side, inside its gap, or on the back side.

@@ -37,7 +37,46 @@ pub struct Excitation {
     f_int: [f64; 2],
 }
 
-type Phasors = [(f64, f64); N_FREQ];
+/// Number of frequencies of the gear terms (mesh and bearing stiffness, transmission error):
+/// the first `N_GEAR` of the `N_FREQ`; the last two are the interference on the box.
+const N_GEAR: usize = 5;
+
+/// Unit phasors (cos, sin) of M frequencies, stored as two arrays rather than M pairs so that a
+/// rotation of all of them is a few packed multiplies (LLVM vectorises the lanes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Phasors<const M: usize> {
+    c: [f64; M],
+    s: [f64; M],
+}
+
+impl<const M: usize> Phasors<M> {
+    fn at(omega: &[f64], tau: f64) -> Self {
+        let mut p = Self {
+            c: [0.0; M],
+            s: [0.0; M],
+        };
+        for ((s, c), w) in p.s.iter_mut().zip(p.c.iter_mut()).zip(omega) {
+            (*s, *c) = (w * tau).sin_cos();
+        }
+        p
+    }
+
+    /// These phasors turned by the angles of `r`, lane by lane.
+    #[inline(always)]
+    fn rotated(&self, r: &Self) -> Self {
+        Self {
+            c: std::array::from_fn(|k| self.c[k] * r.c[k] - self.s[k] * r.s[k]),
+            s: std::array::from_fn(|k| self.s[k] * r.c[k] + self.c[k] * r.s[k]),
+        }
+    }
+}
+
+/// The phasors of one instant: the gear terms, and the interference (unused when it is off).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Instant {
+    gear: Phasors<N_GEAR>,
+    int: Phasors<2>,
+}
 
 impl Excitation {
     /// The excitation of a set of dimensionless coefficients.
@@ -66,52 +105,70 @@ impl Excitation {
         }
     }
 
-    fn phasors_at(&self, tau: f64) -> Phasors {
-        self.omega.map(|w| {
-            let (s, c) = (w * tau).sin_cos();
-            (c, s)
-        })
+    /// Whether the interference force is on (either amplitude nonzero).
+    fn has_interference(&self) -> bool {
+        self.f_int != [0.0, 0.0]
+    }
+
+    fn gear_at(&self, tau: f64) -> Phasors<N_GEAR> {
+        Phasors::at(&self.omega[..N_GEAR], tau)
+    }
+
+    fn int_at(&self, tau: f64) -> Phasors<2> {
+        Phasors::at(&self.omega[N_GEAR..], tau)
+    }
+
+    /// The stiffness and transmission-error terms; `f_interference` is left 0.
+    #[inline(always)]
+    fn gear_stage(&self, p: &Phasors<N_GEAR>) -> Stage {
+        let te =
+            |j: usize| self.te_amp[j] * (p.c[j] * self.te_cos_phi[j] - p.s[j] * self.te_sin_phi[j]);
+        Stage {
+            k_mesh: [
+                self.kappa_mesh[0] * (1.0 + self.eps_mesh[0] * p.c[0]),
+                self.kappa_mesh[1] * (1.0 + self.eps_mesh[1] * p.c[1]),
+            ],
+            k_bearing: [
+                self.kappa_b[0] * (1.0 + self.eps_b[0] * p.c[2]),
+                self.kappa_b[1] * (1.0 + self.eps_b[1] * p.c[3]),
+                self.kappa_b[2] * (1.0 + self.eps_b[2] * p.c[4]),
+            ],
+            te_accel: [te(0), te(1)],
+            f_interference: 0.0,
+        }
     }
 
     #[inline(always)]
-    fn stage_from(&self, p: &Phasors) -> Stage {
-        let te = |j: usize, (c, s): (f64, f64)| {
-            self.te_amp[j] * (c * self.te_cos_phi[j] - s * self.te_sin_phi[j])
-        };
-        Stage {
-            k_mesh: [
-                self.kappa_mesh[0] * (1.0 + self.eps_mesh[0] * p[0].0),
-                self.kappa_mesh[1] * (1.0 + self.eps_mesh[1] * p[1].0),
-            ],
-            k_bearing: [
-                self.kappa_b[0] * (1.0 + self.eps_b[0] * p[2].0),
-                self.kappa_b[1] * (1.0 + self.eps_b[1] * p[3].0),
-                self.kappa_b[2] * (1.0 + self.eps_b[2] * p[4].0),
-            ],
-            te_accel: [te(0, p[0]), te(1, p[1])],
-            f_interference: self.f_int[0] * p[5].0 + self.f_int[1] * p[6].0,
-        }
+    fn interference(&self, p: &Phasors<2>) -> f64 {
+        self.f_int[0] * p.c[0] + self.f_int[1] * p.c[1]
     }
 
     /// The terms at τ, evaluated exactly.
     pub fn at(&self, tau: f64) -> Stage {
-        self.stage_from(&self.phasors_at(tau))
+        Stage {
+            f_interference: self.interference(&self.int_at(tau)),
+            ..self.gear_stage(&self.gear_at(tau))
+        }
     }
 
     /// A generator of the three RK4 stage times of fixed steps h from τ0.
     pub fn sweep(&self, tau0: f64, h: f64) -> PhasorSweep {
-        let rot_half = self.omega.map(|w| {
-            let (s, c) = (w * h / 2.0).sin_cos();
-            (c, s)
-        });
-        let ph = self.phasors_at(tau0);
+        let half = Instant {
+            gear: Phasors::at(&self.omega[..N_GEAR], h / 2.0),
+            int: Phasors::at(&self.omega[N_GEAR..], h / 2.0),
+        };
+        let ph = Instant {
+            gear: self.gear_at(tau0),
+            int: self.int_at(tau0),
+        };
         PhasorSweep {
             exc: self.clone(),
+            interference: self.has_interference(),
             tau0,
             h,
             step: 0,
-            rot_half,
-            start_stage: self.stage_from(&ph),
+            rot_half: half,
+            start_stage: self.at(tau0),
             ph,
         }
     }
@@ -119,42 +176,63 @@ impl Excitation {
 
 /// Produces the stage terms at τ_n, τ_n + h/2 and τ_n + h for n = 0, 1, ... by rotating phasors;
 /// every 64 steps they are evaluated exactly again, so the result stays within 1e-13 of [`Excitation::at`].
+///
+/// When both interference amplitudes are 0 (the built-in designs), its two phasors are not
+/// rotated at all and the force is exactly 0: 5 of the 7 rotations instead of 7.
 #[derive(Debug, Clone)]
 pub struct PhasorSweep {
     exc: Excitation,
+    interference: bool,
     tau0: f64,
     h: f64,
     step: u64,
-    rot_half: Phasors,
-    ph: Phasors,
+    rot_half: Instant,
+    ph: Instant,
     start_stage: Stage,
-}
-
-#[inline(always)]
-fn rotate(p: &Phasors, r: &Phasors) -> Phasors {
-    std::array::from_fn(|k| {
-        let (c, s) = p[k];
-        let (rc, rs) = r[k];
-        (c * rc - s * rs, s * rc + c * rs)
-    })
 }
 
 impl PhasorSweep {
     /// The stages of the next step: at its start, its midpoint and its end.
-    #[inline]
+    // Kept small (the rare paths are out of line) so that LLVM inlines it, through the
+    // `StageSweep` wrapper, into the RK4 step: called out of line, the three stages went
+    // through memory, 216 bytes stored and reloaded every step.
+    #[inline(always)]
     pub fn next_step(&mut self) -> [Stage; 3] {
-        let mid = rotate(&self.ph, &self.rot_half);
+        let mid = self.ph.gear.rotated(&self.rot_half.gear);
         self.step += 1;
         let end = if self.step.is_multiple_of(RESEED_STEPS) {
-            self.exc.phasors_at(self.tau0 + self.step as f64 * self.h)
+            self.reseed_gear()
         } else {
-            rotate(&mid, &self.rot_half)
+            mid.rotated(&self.rot_half.gear)
         };
+        self.ph.gear = end;
+        let mut s1 = self.exc.gear_stage(&mid);
+        let mut s2 = self.exc.gear_stage(&end);
+        if self.interference {
+            [s1.f_interference, s2.f_interference] = self.next_interference();
+        }
         let s0 = self.start_stage;
-        let s1 = self.exc.stage_from(&mid);
-        let s2 = self.exc.stage_from(&end);
-        self.ph = end;
         self.start_stage = s2;
         [s0, s1, s2]
+    }
+
+    /// The end of step number `self.step`, evaluated exactly.
+    #[cold]
+    #[inline(never)]
+    fn reseed_gear(&self) -> Phasors<N_GEAR> {
+        self.exc.gear_at(self.tau0 + self.step as f64 * self.h)
+    }
+
+    /// The interference force at the midpoint and the end of the step just begun.
+    #[inline(never)]
+    fn next_interference(&mut self) -> [f64; 2] {
+        let mid = self.ph.int.rotated(&self.rot_half.int);
+        let end = if self.step.is_multiple_of(RESEED_STEPS) {
+            self.exc.int_at(self.tau0 + self.step as f64 * self.h)
+        } else {
+            mid.rotated(&self.rot_half.int)
+        };
+        self.ph.int = end;
+        [self.exc.interference(&mid), self.exc.interference(&end)]
     }
 }

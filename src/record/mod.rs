@@ -4,10 +4,12 @@
 //! Following Rerun's own examples, meshes are logged once as static data and only transforms
 //! change over time, each entity's whole history sent in one `send_columns` call.
 
+pub mod analyses;
 mod blueprint;
 mod error;
 mod notes;
 mod palette;
+pub mod resonance;
 mod scene;
 mod series;
 

@@ -80,13 +80,18 @@ impl<'a, const N: usize, S: OdeSystem<N>> Rk4<'a, N, S> {
             tmp[i] = y[i] + 0.5 * h * k2[i];
         }
         let k3 = self.sys.rhs(&s1, &tmp);
+        // Fold k1, k2, k3 into k1 + 2 (k2 + k3) before the last stage, in the same order as the
+        // classical formula (bit-identical): only one array stays live across the fourth
+        // right-hand side instead of three, which saves register spills.
+        let mut acc = [0.0; N];
         for i in 0..N {
             tmp[i] = y[i] + h * k3[i];
+            acc[i] = k1[i] + 2.0 * (k2[i] + k3[i]);
         }
         let k4 = self.sys.rhs(&s2, &tmp);
         let h6 = h / 6.0;
         for i in 0..N {
-            self.y[i] += h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+            self.y[i] += h6 * (acc[i] + k4[i]);
         }
         self.n += 1;
     }

@@ -59,7 +59,7 @@ impl StageSweep<f64> for TimeSweep {
 }
 
 impl StageSweep<crate::model::Stage> for crate::model::PhasorSweep {
-    #[inline]
+    #[inline(always)]
     fn next_step(&mut self) -> [crate::model::Stage; 3] {
         crate::model::PhasorSweep::next_step(self)
     }

@@ -1,0 +1,59 @@
+//! Fuzz target `design_file`: arbitrary UTF-8 as a design file.
+//!
+//! `Design::from_toml_str` must return a design or a `DesignError`, never panic. A design that
+//! parses is then set up as a simulation (`Simulation::new`, whose option checks compute the
+//! natural frequencies), its warnings are computed, and 100 RK4 steps are run: every output must
+//! be finite, or the run must stop with a reported `SimulationError`.
+
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+use geardyn::design::Design;
+use geardyn::dynamics::{IntegratorKind, SimOptions, Simulation, warnings};
+use geardyn::model::Model;
+
+/// RK4 steps per accepted design.
+const STEPS: f64 = 100.0;
+/// The step in τ (the default).
+const DT_TAU: f64 = 0.01;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let Ok(design) = Design::from_toml_str(text, "fuzz.toml") else {
+        return;
+    };
+    let p = &design.params;
+    let model = Model::new(p, p.joint, None);
+    let options = SimOptions {
+        duration_s: STEPS * DT_TAU / model.physical.omega_n_rad_s(),
+        dt_tau: DT_TAU,
+        integrator: IntegratorKind::Rk4,
+        ..SimOptions::default()
+    };
+    // A design whose time scale overflows is rejected here with a reported error.
+    let Ok(sim) = Simulation::new(model, options) else {
+        return;
+    };
+    for w in warnings(&sim) {
+        let _ = design.locate(w).to_string();
+    }
+    let mut finite = true;
+    let result = sim.run(|r| {
+        let all = r
+            .delta_m
+            .iter()
+            .chain(&r.x_m)
+            .chain(&r.v_m_per_s)
+            .chain(&r.mesh_force_n)
+            .chain(&r.bearing_force_n);
+        finite &= all.into_iter().all(|v| v.is_finite());
+        std::ops::ControlFlow::Continue(())
+    });
+    assert!(
+        result.is_err() || finite,
+        "a run that completed gave a non-finite output without reporting it"
+    );
+});

@@ -1,0 +1,169 @@
+//! The analytic box response (MODEL.md 8, the paper's Formulas 4-12) set against the simulated
+//! rigid-joint box x5, with the amplitude and phase of every interference component from both.
+//!
+//! The analytic model is the box and base as one mass m56 on K_n, C_n, forced by F0 and the
+//! interference F_L cos ω_L t + F_H cos ω_H t. F0 is the whole machine's weight −M_tot g: the
+//! shafts hang in the box, so the ground carries their weight too and the simulated box settles
+//! at −M_tot g / K_n. What the analytic model leaves out is the shafts' inertia riding on the
+//! box through the bearings: it is negligible when the interference is far below the shaft and
+//! gear modes (the shafts then follow the box and add only (M_tot − m56) ω² to K_n − m56 ω²).
+
+use std::ops::ControlFlow;
+
+use super::BoxResponse;
+use super::spectrum::fourier_component;
+use crate::design::Joint;
+use crate::model::Model;
+use crate::study::{Prepared, StudyError};
+
+/// One harmonic component of the box forcing, analytic and simulated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoxComponent {
+    /// `low` or `high`.
+    pub label: &'static str,
+    /// Force amplitude F_i (N).
+    pub force_n: f64,
+    /// Angular frequency ω_i (rad/s).
+    pub omega_rad_s: f64,
+    /// Analytic steady amplitude X_i (m).
+    pub analytic_amplitude_m: f64,
+    /// Analytic phase lag ψ_i (rad) in X_i cos(ω_i t − ψ_i).
+    pub analytic_phase_rad: f64,
+    /// Simulated amplitude (m): Fourier projection of x5 over whole periods of the steady window.
+    pub simulated_amplitude_m: f64,
+    /// Simulated phase lag (rad), same convention.
+    pub simulated_phase_rad: f64,
+    /// Whole periods the projection used.
+    pub periods: usize,
+}
+
+impl BoxComponent {
+    /// Simulated / analytic amplitude.
+    pub fn amplitude_ratio(&self) -> f64 {
+        self.simulated_amplitude_m / self.analytic_amplitude_m
+    }
+}
+
+/// The analytic and the simulated box response of one rigid-joint run.
+#[derive(Debug, Clone)]
+pub struct BoxComparison {
+    /// The analytic oscillator (m56, K_n, C_n, F0, the interference, x5(0), ẋ5(0)).
+    pub analytic: BoxResponse,
+    /// Sample times (s), every `stride`-th output.
+    pub t_s: Vec<f64>,
+    /// Simulated box displacement x5 (m) at `t_s`.
+    pub simulated_m: Vec<f64>,
+    /// Analytic transient + steady response (m) at `t_s`.
+    pub analytic_m: Vec<f64>,
+    /// Analytic steady part alone (m) at `t_s`.
+    pub analytic_steady_m: Vec<f64>,
+    /// The start of the steady window (s): the second half of the run.
+    pub window_start_s: f64,
+    /// The interference components (only those with a non-zero force).
+    pub components: Vec<BoxComponent>,
+}
+
+/// The analytic oscillator of a rigid-joint model's box, from x5(0) and ẋ5(0).
+pub fn analytic_box(model: &Model, x0_m: f64, v0_m_per_s: f64) -> BoxResponse {
+    let p = &model.physical;
+    BoxResponse {
+        mass_kg: p.box_mass_kg + p.base_mass_kg,
+        stiffness_n_per_m: p.ground_stiffness_n_per_m,
+        damping_n_s_per_m: p.ground_damping_n_s_per_m,
+        constant_force_n: -p.gravity_m_per_s2 * p.total_mass_kg(),
+        harmonics: p
+            .interference_n
+            .iter()
+            .zip(p.interference_rad_s)
+            .filter(|(f, _)| **f != 0.0)
+            .map(|(f, w)| (*f, w))
+            .collect(),
+        x0_m,
+        v0_m_per_s,
+    }
+}
+
+/// Runs `prepared` (which must use the rigid joint) and compares its box with the analytic
+/// response; keeps every `stride`-th output for plotting.
+pub fn compare_box_response(
+    prepared: &Prepared,
+    stride: usize,
+) -> Result<BoxComparison, StudyError> {
+    let sim = &prepared.simulation;
+    if sim.joint() != Joint::Rigid {
+        return Err(StudyError::Simulation {
+            origin: prepared.design.origin.clone(),
+            source: crate::dynamics::SimulationError::BadOption {
+                option: "--joint",
+                value: sim.joint().to_string(),
+                rule: "the analytic box response is for the rigid joint".to_string(),
+            },
+        });
+    }
+    let model = prepared.model();
+    let b = model.physical.length_scale_m();
+    let wn = model.physical.omega_n_rad_s();
+    let mut x5 = Vec::with_capacity(sim.output_count());
+    let mut v0 = 0.0;
+    sim.run_states(|o| {
+        if x5.is_empty() {
+            v0 = o.state[12] * b * wn;
+        }
+        x5.push(o.state[5] * b);
+        ControlFlow::Continue(())
+    })
+    .map_err(|source| StudyError::Simulation {
+        origin: prepared.design.origin.clone(),
+        source,
+    })?;
+    let dt_s = sim.options().dt_tau * sim.options().every as f64 / wn;
+    let analytic = analytic_box(model, x5.first().copied().unwrap_or(0.0), v0);
+    let t_end = (x5.len().saturating_sub(1)) as f64 * dt_s;
+    let window_start_s = 0.5 * t_end;
+    let components = analytic
+        .harmonics
+        .iter()
+        .zip(analytic.amplitude_phase())
+        .enumerate()
+        .map(|(i, (&(f, w), (amp, psi)))| {
+            let label = if model.physical.interference_n[0] != 0.0 && i == 0 {
+                "low"
+            } else {
+                "high"
+            };
+            // The largest whole number of periods in the steady window, ending at the end.
+            let period = std::f64::consts::TAU / w;
+            let periods = ((t_end - window_start_s) / period).floor() as usize;
+            let n = ((periods as f64 * period) / dt_s).round() as usize;
+            let first = x5.len().saturating_sub(n);
+            let window = &x5[first..];
+            let mean = window.iter().sum::<f64>() / window.len().max(1) as f64;
+            let centred: Vec<f64> = window.iter().map(|x| x - mean).collect();
+            let (sim_amp, sim_psi) = fourier_component(&centred, first as f64 * dt_s, dt_s, w);
+            BoxComponent {
+                label,
+                force_n: f,
+                omega_rad_s: w,
+                analytic_amplitude_m: amp,
+                analytic_phase_rad: psi,
+                simulated_amplitude_m: sim_amp,
+                simulated_phase_rad: sim_psi,
+                periods,
+            }
+        })
+        .collect();
+    let stride = stride.max(1);
+    let t_s: Vec<f64> = (0..x5.len())
+        .step_by(stride)
+        .map(|k| k as f64 * dt_s)
+        .collect();
+    Ok(BoxComparison {
+        analytic_m: t_s.iter().map(|&t| analytic.displacement(t)).collect(),
+        analytic_steady_m: t_s.iter().map(|&t| analytic.steady(t).0).collect(),
+        simulated_m: x5.iter().step_by(stride).copied().collect(),
+        t_s,
+        analytic,
+        window_start_s,
+        components,
+    })
+}

@@ -1,0 +1,689 @@
+//! Vibrational resonance (MODEL.md 8, the paper's Formula 13): the response gain Q of one output
+//! coordinate at the low interference frequency, with the high-frequency interference on.
+//!
+//! For one run with F_int = F_L cos(ω_L t) + F_H cos(ω_H t) on the box,
+//! B_s = (2/mT) ∫ x̄ sin(Ω_L τ) dτ and B_c = (2/mT) ∫ x̄ cos(Ω_L τ) dτ over m whole periods
+//! T = 2π/Ω_L after a discarded transient, and Q = sqrt(B_s² + B_c²) / f_L with
+//! f_L = F_L / (k_m1 b): the same normalisation for every design (b the model's length scale, so
+//! Q = X k_m1 / F_L in SI, whatever b is).
+//!
+//! Each run's step divides T exactly (N steps per period), so the samples of every period fall at
+//! the same phases; the integrals are the trapezoid rule over those samples, which for whole
+//! periods equals the rectangle rule and rejects a constant offset (gravity, load) exactly.
+//! The step is the largest that [`Simulation::new`] admits for that run (or a chosen cap).
+//!
+//! [`QMap`] evaluates a grid of (ω_H, ω_L) and [`QCurve`] a list of F_H in parallel with rayon;
+//! every cell is an independent run, so the results do not depend on the thread count, and
+//! [`Shard`] splits the cells of one or several maps into contiguous blocks whose outputs
+//! concatenate into the whole.
+
+use std::f64::consts::TAU;
+use std::ops::Range;
+
+use rayon::prelude::*;
+
+use crate::design::{DesignParams, Joint};
+use crate::dynamics::{SimOptions, Simulation, SimulationError};
+use crate::model::{InitialCondition, MassOverride, Model};
+
+/// Why a resonance run could not be set up or finished.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ResonanceError {
+    /// An option is out of range: the message names it and the allowed range.
+    #[error("`{option}` = {value} is out of range: {rule}")]
+    BadOption {
+        /// The option (command-line name).
+        option: &'static str,
+        /// The value given.
+        value: String,
+        /// The allowed range.
+        rule: String,
+    },
+    /// One cell's simulation failed (bad step, divergence).
+    #[error("Q at ω_H = {omega_h_rad_s} rad/s, ω_L = {omega_l_rad_s} rad/s, F_H = {f_high_n} N")]
+    Simulation {
+        /// High interference frequency (rad/s).
+        omega_h_rad_s: f64,
+        /// Low interference frequency (rad/s).
+        omega_l_rad_s: f64,
+        /// High interference amplitude (N).
+        f_high_n: f64,
+        /// The simulation's error.
+        #[source]
+        source: SimulationError,
+    },
+}
+
+impl ResonanceError {
+    /// Whether the error is the user's input (an option) rather than a numerical failure.
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            ResonanceError::BadOption { .. } => true,
+            ResonanceError::Simulation { source, .. } => {
+                !matches!(source, SimulationError::Stopped { .. })
+            }
+        }
+    }
+}
+
+fn bad(option: &'static str, value: impl std::fmt::Display, rule: &str) -> ResonanceError {
+    ResonanceError::BadOption {
+        option,
+        value: value.to_string(),
+        rule: rule.to_string(),
+    }
+}
+
+/// The coordinate whose low-frequency component Q measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum QOutput {
+    /// Shaft 1, x̄1.
+    X1,
+    /// Shaft 2, x̄2 (the paper's choice, the default).
+    #[default]
+    X2,
+    /// Shaft 4, x̄4.
+    X4,
+    /// The box, x̄5.
+    X5,
+    /// The base, x̄6 (= x̄5 for the rigid joint).
+    X6,
+}
+
+impl QOutput {
+    /// Every output, in state order.
+    pub const ALL: [QOutput; 5] = [
+        QOutput::X1,
+        QOutput::X2,
+        QOutput::X4,
+        QOutput::X5,
+        QOutput::X6,
+    ];
+
+    /// The index in the widened 14-component reduced state.
+    pub fn state_index(self) -> usize {
+        match self {
+            QOutput::X1 => 2,
+            QOutput::X2 => 3,
+            QOutput::X4 => 4,
+            QOutput::X5 => 5,
+            QOutput::X6 => 6,
+        }
+    }
+
+    /// The command-line name (`x1`, `x2`, `x4`, `x5`, `x6`).
+    pub fn name(self) -> &'static str {
+        match self {
+            QOutput::X1 => "x1",
+            QOutput::X2 => "x2",
+            QOutput::X4 => "x4",
+            QOutput::X5 => "x5",
+            QOutput::X6 => "x6",
+        }
+    }
+}
+
+impl std::str::FromStr for QOutput {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        QOutput::ALL
+            .into_iter()
+            .find(|o| o.name() == s)
+            .ok_or_else(|| format!("unknown output `{s}`: use x1, x2, x4, x5 or x6"))
+    }
+}
+
+/// How each Q is measured.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QOptions {
+    /// Box-base joint (the maps of MODEL.md 10 use `Rigid`).
+    pub joint: Joint,
+    /// Low-frequency amplitude F_L (N), > 0.
+    pub f_low_n: f64,
+    /// Whole low-frequency periods m that are integrated, ≥ 1.
+    pub periods: usize,
+    /// Whole low-frequency periods discarded first, ≥ 0 ...
+    pub transient_periods: usize,
+    /// ... and at least this much physical time (s), rounded up to whole periods: the box mode
+    /// decays over about 1/(ζ ω) ≈ 15 ms, which is many short periods at a high ω_L.
+    pub min_transient_s: f64,
+    /// The initial condition of every run.
+    pub init: InitialCondition,
+    /// The largest step in τ to use; `f64::INFINITY` = the largest the simulation admits.
+    pub max_dt_tau: f64,
+    /// The coordinate measured.
+    pub output: QOutput,
+}
+
+impl Default for QOptions {
+    fn default() -> Self {
+        Self {
+            joint: Joint::Rigid,
+            f_low_n: 100.0,
+            periods: 4,
+            transient_periods: 2,
+            min_transient_s: 0.05,
+            init: InitialCondition::Static,
+            max_dt_tau: f64::INFINITY,
+            output: QOutput::X2,
+        }
+    }
+}
+
+impl QOptions {
+    /// Checks the ranges.
+    pub fn check(&self) -> Result<(), ResonanceError> {
+        if !(self.f_low_n.is_finite() && self.f_low_n > 0.0) {
+            return Err(bad(
+                "--f-low",
+                self.f_low_n,
+                "a force in N > 0 (default 100)",
+            ));
+        }
+        if self.periods == 0 || self.periods > 10_000 {
+            return Err(bad("--periods", self.periods, "a whole number 1..=10000"));
+        }
+        if self.transient_periods > 100_000 {
+            return Err(bad(
+                "--transient-periods",
+                self.transient_periods,
+                "a whole number 0..=100000",
+            ));
+        }
+        if !(self.min_transient_s.is_finite() && (0.0..=100.0).contains(&self.min_transient_s)) {
+            return Err(bad(
+                "--min-transient",
+                self.min_transient_s,
+                "a time in s, 0..=100",
+            ));
+        }
+        if self.max_dt_tau.is_nan() || self.max_dt_tau <= 0.0 {
+            return Err(bad("--max-dt-tau", self.max_dt_tau, "a step > 0"));
+        }
+        Ok(())
+    }
+}
+
+/// The low-frequency Fourier coefficients of a signal sampled N times per period over m whole
+/// periods (the trapezoid rule over the m N + 1 samples from the first period's start to the
+/// last one's end).
+#[derive(Debug, Clone)]
+pub struct Projector {
+    sin: Vec<f64>,
+    cos: Vec<f64>,
+    total: usize,
+    pushed: usize,
+    s: f64,
+    c: f64,
+}
+
+impl Projector {
+    /// A projector for `steps_per_period` ≥ 1 samples per period over `periods` ≥ 1 periods.
+    pub fn new(steps_per_period: usize, periods: usize) -> Self {
+        let n = steps_per_period.max(1);
+        let (sin, cos) = (0..n)
+            .map(|k| (TAU * k as f64 / n as f64).sin_cos())
+            .unzip();
+        Self {
+            sin,
+            cos,
+            total: n * periods.max(1),
+            pushed: 0,
+            s: 0.0,
+            c: 0.0,
+        }
+    }
+
+    /// The number of samples expected, m N + 1.
+    pub fn samples_expected(&self) -> usize {
+        self.total + 1
+    }
+
+    /// Adds the next sample (phase k / N of a period); samples beyond the last are ignored.
+    #[inline]
+    pub fn push(&mut self, x: f64) {
+        let k = self.pushed;
+        if k > self.total {
+            return;
+        }
+        let w = if k == 0 || k == self.total { 0.5 } else { 1.0 };
+        let j = k % self.sin.len();
+        self.s += w * x * self.sin[j];
+        self.c += w * x * self.cos[j];
+        self.pushed += 1;
+    }
+
+    /// Whether every sample has been pushed.
+    pub fn is_complete(&self) -> bool {
+        self.pushed > self.total
+    }
+
+    /// (B_s, B_c) = (2/mT) ∫ x (sin, cos)(Ω τ) dτ.
+    pub fn coefficients(&self) -> (f64, f64) {
+        let scale = 2.0 / self.total as f64;
+        (scale * self.s, scale * self.c)
+    }
+}
+
+/// One measured Q and how it was measured.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QPoint {
+    /// High interference frequency (rad/s).
+    pub omega_h_rad_s: f64,
+    /// Low interference frequency (rad/s).
+    pub omega_l_rad_s: f64,
+    /// High interference amplitude (N).
+    pub f_high_n: f64,
+    /// The gain Q = sqrt(B_s² + B_c²) / f_L.
+    pub q: f64,
+    /// B_s (dimensionless, x̄ units).
+    pub b_s: f64,
+    /// B_c (dimensionless, x̄ units).
+    pub b_c: f64,
+    /// The step used (τ).
+    pub dt_tau: f64,
+    /// Steps per low-frequency period N.
+    pub steps_per_period: usize,
+    /// Whole periods discarded.
+    pub transient_periods: usize,
+}
+
+/// One design set up for Q measurements: its parameters, joint and gear masses.
+#[derive(Debug, Clone)]
+pub struct Resonance {
+    params: DesignParams,
+    masses: Option<MassOverride>,
+    options: QOptions,
+    /// ω_n of the design (rad/s), from a model without interference.
+    omega_n_rad_s: f64,
+    /// f_L = F_L / (k_m1 b).
+    f_low: f64,
+}
+
+impl Resonance {
+    /// Sets up `params` (its interference section is replaced cell by cell), with `masses`
+    /// replacing the gear masses when given (e.g. those of the 3D geometry).
+    pub fn new(
+        params: &DesignParams,
+        masses: Option<MassOverride>,
+        options: QOptions,
+    ) -> Result<Self, ResonanceError> {
+        options.check()?;
+        let model = Model::new(params, options.joint, masses);
+        let p = &model.physical;
+        let f_low = options.f_low_n / (p.mesh_stiffness_n_per_m[0] * p.length_scale_m());
+        Ok(Self {
+            omega_n_rad_s: p.omega_n_rad_s(),
+            params: params.clone(),
+            masses,
+            options,
+            f_low,
+        })
+    }
+
+    /// The options.
+    pub fn options(&self) -> &QOptions {
+        &self.options
+    }
+
+    /// The design's ω_n (rad/s), the time scale of τ.
+    pub fn omega_n_rad_s(&self) -> f64 {
+        self.omega_n_rad_s
+    }
+
+    /// The normalising force f_L = F_L / (k_m1 b).
+    pub fn f_low(&self) -> f64 {
+        self.f_low
+    }
+
+    /// The design's parameters (without interference).
+    pub fn params(&self) -> &DesignParams {
+        &self.params
+    }
+
+    fn model(&self, omega_h_rad_s: f64, omega_l_rad_s: f64, f_high_n: f64) -> Model {
+        let mut p = self.params.clone();
+        p.interference.low_amplitude_n = self.options.f_low_n;
+        p.interference.low_frequency_rad_s = omega_l_rad_s;
+        p.interference.high_amplitude_n = f_high_n;
+        p.interference.high_frequency_rad_s = omega_h_rad_s;
+        Model::new(&p, self.options.joint, self.masses)
+    }
+
+    /// Q of one run with interference at ω_H, ω_L (rad/s) and F_H (N).
+    pub fn q(
+        &self,
+        omega_h_rad_s: f64,
+        omega_l_rad_s: f64,
+        f_high_n: f64,
+    ) -> Result<QPoint, ResonanceError> {
+        if !(omega_l_rad_s.is_finite() && omega_l_rad_s > 0.0) {
+            return Err(bad("--omega-l", omega_l_rad_s, "a frequency in rad/s > 0"));
+        }
+        if !(omega_h_rad_s.is_finite() && omega_h_rad_s >= 0.0) {
+            return Err(bad("--omega-h", omega_h_rad_s, "a frequency in rad/s >= 0"));
+        }
+        if !(f_high_n.is_finite() && f_high_n >= 0.0) {
+            return Err(bad("--f-high", f_high_n, "a force in N >= 0"));
+        }
+        let fail = |source| ResonanceError::Simulation {
+            omega_h_rad_s,
+            omega_l_rad_s,
+            f_high_n,
+            source,
+        };
+        let o = &self.options;
+        let wn = self.omega_n_rad_s;
+        let period_tau = TAU * wn / omega_l_rad_s;
+        if period_tau / o.max_dt_tau.min(period_tau) > 1e8 {
+            return Err(bad(
+                "--omega-l",
+                omega_l_rad_s,
+                "at most 1e8 steps per low-frequency period",
+            ));
+        }
+        let mut n = (period_tau / o.max_dt_tau).ceil().max(1.0) as usize;
+        let min_transient_tau = o.min_transient_s * wn;
+        let model = self.model(omega_h_rad_s, omega_l_rad_s, f_high_n);
+        let build = |n: usize| {
+            let dt_tau = period_tau / n as f64;
+            let k = o
+                .transient_periods
+                .max((min_transient_tau / period_tau).ceil() as usize);
+            let steps = (k + o.periods) * n;
+            let sim = Simulation::new(
+                model.clone(),
+                SimOptions {
+                    joint: Some(o.joint),
+                    duration_s: steps as f64 * dt_tau / wn,
+                    dt_tau,
+                    init: o.init,
+                    every: 1,
+                    ..SimOptions::default()
+                },
+            )?;
+            Ok::<_, SimulationError>((sim, k, dt_tau))
+        };
+        let (sim, k, dt_tau) = match build(n) {
+            Ok(s) => s,
+            Err(SimulationError::StepTooLarge { limit, .. }) if limit > 0.0 => {
+                n = (period_tau / limit).ceil() as usize;
+                build(n).map_err(fail)?
+            }
+            Err(e) => return Err(fail(e)),
+        };
+        let first = (k * n) as u64;
+        debug_assert_eq!(sim.steps(), ((k + o.periods) * n) as u64);
+        let index = o.output.state_index();
+        let mut proj = Projector::new(n, o.periods);
+        let mut step = 0u64;
+        sim.run_states(|out| {
+            if step >= first {
+                proj.push(out.state[index]);
+            }
+            step += 1;
+            std::ops::ControlFlow::Continue(())
+        })
+        .map_err(fail)?;
+        let (b_s, b_c) = proj.coefficients();
+        Ok(QPoint {
+            omega_h_rad_s,
+            omega_l_rad_s,
+            f_high_n,
+            q: b_s.hypot(b_c) / self.f_low,
+            b_s,
+            b_c,
+            dt_tau,
+            steps_per_period: n,
+            transient_periods: k,
+        })
+    }
+}
+
+/// An evenly spaced list of values from `min` to `max` inclusive (`count` ≥ 1; one value = min).
+pub fn linspace(min: f64, max: f64, count: usize) -> Vec<f64> {
+    match count {
+        0 => Vec::new(),
+        1 => vec![min],
+        _ => (0..count)
+            .map(|i| min + (max - min) * i as f64 / (count - 1) as f64)
+            .collect(),
+    }
+}
+
+/// A grid of (ω_H, ω_L) in rad/s; cells are numbered ω_L-major: cell i has ω_L index
+/// i / n_h and ω_H index i % n_h (image rows are ω_L, columns ω_H).
+#[derive(Debug, Clone, PartialEq)]
+pub struct QGrid {
+    /// High frequencies ω_H (rad/s), ascending.
+    pub omega_h_rad_s: Vec<f64>,
+    /// Low frequencies ω_L (rad/s), ascending.
+    pub omega_l_rad_s: Vec<f64>,
+    /// The high-frequency amplitude F_H of every cell (N).
+    pub f_high_n: f64,
+}
+
+impl QGrid {
+    /// `n_h` × `n_l` cells spanning [ω_H min, max] × [ω_L min, max] evenly.
+    pub fn new(
+        omega_h_rad_s: (f64, f64),
+        omega_l_rad_s: (f64, f64),
+        n_h: usize,
+        n_l: usize,
+        f_high_n: f64,
+    ) -> Result<Self, ResonanceError> {
+        if n_h == 0 || n_l == 0 || n_h * n_l > 1 << 20 {
+            return Err(bad(
+                "--grid",
+                format!("{n_h}x{n_l}"),
+                "HxL with both ≥ 1 and at most 2^20 cells, e.g. 64x64",
+            ));
+        }
+        for (option, (lo, hi), zero_ok) in [
+            ("--omega-h", omega_h_rad_s, true),
+            ("--omega-l", omega_l_rad_s, false),
+        ] {
+            let ok_lo = lo.is_finite() && (lo > 0.0 || (zero_ok && lo == 0.0));
+            if !(ok_lo && hi.is_finite() && hi >= lo) {
+                return Err(bad(
+                    option,
+                    format!("{lo}:{hi}"),
+                    "MIN:MAX in rad/s with 0 < MIN <= MAX",
+                ));
+            }
+        }
+        if !(f_high_n.is_finite() && f_high_n >= 0.0) {
+            return Err(bad("--f-high", f_high_n, "a force in N >= 0"));
+        }
+        Ok(Self {
+            omega_h_rad_s: linspace(omega_h_rad_s.0, omega_h_rad_s.1, n_h),
+            omega_l_rad_s: linspace(omega_l_rad_s.0, omega_l_rad_s.1, n_l),
+            f_high_n,
+        })
+    }
+
+    /// The number of cells.
+    pub fn cells(&self) -> usize {
+        self.omega_h_rad_s.len() * self.omega_l_rad_s.len()
+    }
+
+    /// (ω_H, ω_L) of cell `i`.
+    pub fn cell(&self, i: usize) -> (f64, f64) {
+        let n_h = self.omega_h_rad_s.len();
+        (self.omega_h_rad_s[i % n_h], self.omega_l_rad_s[i / n_h])
+    }
+}
+
+/// Shard `index` of `count` (1-based, as on the command line `K/N`): a contiguous block of a
+/// list of cells, so that the shards' outputs in order concatenate into the whole.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// Which shard, 1..=count.
+    pub index: usize,
+    /// How many shards.
+    pub count: usize,
+}
+
+impl Default for Shard {
+    fn default() -> Self {
+        Self { index: 1, count: 1 }
+    }
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let rule = || format!("--shard {s}: use K/N with 1 <= K <= N, e.g. 2/4");
+        let (k, n) = s.split_once('/').ok_or_else(rule)?;
+        let (index, count) = (
+            k.trim().parse::<usize>().map_err(|_| rule())?,
+            n.trim().parse::<usize>().map_err(|_| rule())?,
+        );
+        if index == 0 || index > count {
+            return Err(rule());
+        }
+        Ok(Self { index, count })
+    }
+}
+
+impl Shard {
+    /// This shard's block of `total` cells: [⌊(K-1) total / N⌋, ⌊K total / N⌋).
+    pub fn range(&self, total: usize) -> Range<usize> {
+        let at = |k: usize| (k as u128 * total as u128 / self.count as u128) as usize;
+        at(self.index - 1)..at(self.index)
+    }
+
+    /// This shard's blocks of `designs` maps of `cells` cells each, numbered design-major
+    /// (all of design 0, then design 1, ...): one (possibly empty) range per design.
+    pub fn ranges_per_design(&self, designs: usize, cells: usize) -> Vec<Range<usize>> {
+        let r = self.range(designs * cells);
+        (0..designs)
+            .map(|d| {
+                let (lo, hi) = (d * cells, (d + 1) * cells);
+                let (a, b) = (r.start.clamp(lo, hi), r.end.clamp(lo, hi));
+                a - lo..b - lo
+            })
+            .collect()
+    }
+}
+
+/// Q over a (ω_H, ω_L) grid for one design, or over a block of its cells.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QMap {
+    /// The grid.
+    pub grid: QGrid,
+    /// The cells computed (all of them unless sharded).
+    pub cells: Range<usize>,
+    /// The measurements of those cells, in cell order.
+    pub points: Vec<QPoint>,
+}
+
+impl QMap {
+    /// Computes the cells `cells` of `grid` in parallel (in the current rayon pool), calling
+    /// `progress` once after each cell.
+    pub fn compute(
+        res: &Resonance,
+        grid: &QGrid,
+        cells: Range<usize>,
+        progress: Option<&(dyn Fn() + Sync)>,
+    ) -> Result<Self, ResonanceError> {
+        let cells = cells.start.min(grid.cells())..cells.end.min(grid.cells());
+        let points = cells
+            .clone()
+            .into_par_iter()
+            .map(|i| {
+                let (wh, wl) = grid.cell(i);
+                let p = res.q(wh, wl, grid.f_high_n);
+                if let Some(f) = progress {
+                    f();
+                }
+                p
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self {
+            grid: grid.clone(),
+            cells,
+            points,
+        })
+    }
+
+    /// Q of every cell of the grid, ω_L-major; NaN where not computed (other shards).
+    pub fn q_grid(&self) -> Vec<f64> {
+        let mut q = vec![f64::NAN; self.grid.cells()];
+        for (i, p) in self.cells.clone().zip(&self.points) {
+            q[i] = p.q;
+        }
+        q
+    }
+
+    /// The largest Q computed and its cell, if any.
+    pub fn peak(&self) -> Option<QPoint> {
+        self.points
+            .iter()
+            .copied()
+            .filter(|p| p.q.is_finite())
+            .max_by(|a, b| a.q.total_cmp(&b.q))
+    }
+}
+
+/// Q over a list of F_H at fixed ω_H, ω_L: the resonance signature.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QCurve {
+    /// High interference frequency (rad/s).
+    pub omega_h_rad_s: f64,
+    /// Low interference frequency (rad/s).
+    pub omega_l_rad_s: f64,
+    /// One measurement per F_H, in the order given.
+    pub points: Vec<QPoint>,
+}
+
+impl QCurve {
+    /// Computes Q at every F_H (N) in parallel, calling `progress` after each.
+    pub fn compute(
+        res: &Resonance,
+        omega_h_rad_s: f64,
+        omega_l_rad_s: f64,
+        f_high_n: &[f64],
+        progress: Option<&(dyn Fn() + Sync)>,
+    ) -> Result<Self, ResonanceError> {
+        let points = f_high_n
+            .par_iter()
+            .map(|&fh| {
+                let p = res.q(omega_h_rad_s, omega_l_rad_s, fh);
+                if let Some(f) = progress {
+                    f();
+                }
+                p
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self {
+            omega_h_rad_s,
+            omega_l_rad_s,
+            points,
+        })
+    }
+
+    /// Whether Q rises and then falls (or falls and rises) along the curve by more than
+    /// `relative` of its largest value: the signature of vibrational resonance.
+    pub fn is_non_monotonic(&self, relative: f64) -> bool {
+        let q: Vec<f64> = self.points.iter().map(|p| p.q).collect();
+        let top = q.iter().copied().fold(0.0_f64, f64::max);
+        let tol = relative * top;
+        let (mut up, mut down) = (false, false);
+        for w in q.windows(2) {
+            let d = w[1] - w[0];
+            if d > tol {
+                if down {
+                    return true;
+                }
+                up = true;
+            } else if d < -tol {
+                if up {
+                    return true;
+                }
+                down = true;
+            }
+        }
+        false
+    }
+}

@@ -1,0 +1,655 @@
+//! Speed sweeps (MODEL.md 8): amplitude-frequency curves stepped up and down in input speed with
+//! the state carried over from one speed to the next, so that jumps and hysteresis show;
+//! stroboscopic samples at the stage-1 mesh period (bifurcation diagrams, Poincaré sections);
+//! and the linear-limit receptance the curves must reproduce when every gap is closed.
+//!
+//! Every point runs a whole number of stage-1 mesh periods with a step that divides the period
+//! exactly, so strobe samples fall on steps; the period counts are multiples of the number of
+//! stage-1 periods in one common period of both meshes (15 for 17/105/28/89 teeth), so both mesh
+//! phases are zero again at the end of a point, where the next point starts its own τ = 0.
+
+// The errors carry a `DesignError` by value, not boxed: the CLI finds it in the error chain by
+// type to exit with 2, and a `Box<DesignError>` source would hide it. Errors are the cold path.
+#![allow(clippy::result_large_err)]
+
+use nalgebra::{Complex, DMatrix, DVector};
+
+use super::LinearSystem;
+use crate::design::{Design, DesignError, Joint};
+use crate::dynamics::{SimOptions, Simulation, SimulationError};
+use crate::model::{Contact, InitialCondition, MassOverride, Model, Physical};
+use crate::solver::{Integrator, OdeSystem, Rk4};
+use crate::study::StudyError;
+
+/// The degree of freedom a sweep reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dof {
+    /// Stage-1 mesh deflection δ1 (dynamic transmission error).
+    Delta1,
+    /// Stage-2 mesh deflection δ2.
+    Delta2,
+    /// Shaft 1.
+    X1,
+    /// Shaft 2.
+    X2,
+    /// Shaft 4.
+    X4,
+    /// Box.
+    X5,
+    /// Base (= box for the rigid joint).
+    X6,
+}
+
+impl Dof {
+    /// Every DOF, in state order.
+    pub const ALL: [Dof; 7] = [
+        Dof::Delta1,
+        Dof::Delta2,
+        Dof::X1,
+        Dof::X2,
+        Dof::X4,
+        Dof::X5,
+        Dof::X6,
+    ];
+
+    /// Its index in the reduced (widened, 14-component) state; the rate is at `index + 7`.
+    pub fn state_index(self) -> usize {
+        self as usize
+    }
+
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        ["delta1", "delta2", "x1", "x2", "x4", "x5", "x6"][self as usize]
+    }
+}
+
+impl std::str::FromStr for Dof {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Dof::ALL
+            .into_iter()
+            .find(|d| d.name() == s)
+            .ok_or_else(|| format!("unknown DOF `{s}`: use delta1, delta2, x1, x2, x4, x5 or x6"))
+    }
+}
+
+/// The order speeds are stepped in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Direction {
+    /// Increasing speed.
+    Up,
+    /// Decreasing speed.
+    Down,
+    /// Both (two independent sweeps, run in parallel).
+    Both,
+}
+
+impl std::str::FromStr for Direction {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "up" => Ok(Self::Up),
+            "down" => Ok(Self::Down),
+            "both" => Ok(Self::Both),
+            o => Err(format!("unknown direction `{o}`: use up, down or both")),
+        }
+    }
+}
+
+/// The period of the stroboscopic samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Strobe {
+    /// Once per stage-1 mesh period (the usual choice; the stage-2 mesh, at Z3/Z2 of that
+    /// frequency, then shows as several points even for a linear response).
+    Mesh1,
+    /// Once per common period of both meshes (the true forcing period of the gear train when
+    /// the bearing stiffness variation is off): a linear response gives exactly one point.
+    Common,
+}
+
+impl std::str::FromStr for Strobe {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "mesh1" => Ok(Self::Mesh1),
+            "common" => Ok(Self::Common),
+            o => Err(format!("unknown strobe `{o}`: use mesh1 or common")),
+        }
+    }
+}
+
+/// Options of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepOptions {
+    /// Joint; `None` uses the design's.
+    pub joint: Option<Joint>,
+    /// The speeds (rpm), any order: they are sorted up or down.
+    pub speeds_rpm: Vec<f64>,
+    /// Up, down or both.
+    pub direction: Direction,
+    /// The DOF measured.
+    pub dof: Dof,
+    /// Stage-1 mesh periods discarded at each speed (rounded up to whole common periods).
+    pub transient_periods: usize,
+    /// Stage-1 mesh periods measured at each speed (rounded up to whole common periods).
+    pub steady_periods: usize,
+    /// The largest RK4 step in τ; the step is the mesh period over a whole number of steps.
+    pub max_dt_tau: f64,
+    /// How the first speed starts (later speeds start from the previous one's final state).
+    pub init: InitialCondition,
+    /// Keep the steady time series of the point nearest this speed (for its spectrum).
+    pub series_at_rpm: Option<f64>,
+    /// The strobe period.
+    pub strobe: Strobe,
+}
+
+impl Default for SweepOptions {
+    fn default() -> Self {
+        Self {
+            joint: None,
+            speeds_rpm: Vec::new(),
+            direction: Direction::Both,
+            dof: Dof::X5,
+            transient_periods: 90,
+            steady_periods: 60,
+            max_dt_tau: 0.01,
+            init: InitialCondition::Static,
+            series_at_rpm: None,
+            strobe: Strobe::Mesh1,
+        }
+    }
+}
+
+/// Why a sweep could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// The options are unusable (exit code 2).
+    #[error("{0}")]
+    BadOption(String),
+    /// A speed makes an invalid design.
+    #[error("speed {speed_rpm} rpm")]
+    Design {
+        /// The speed.
+        speed_rpm: f64,
+        /// The design's error.
+        #[source]
+        source: DesignError,
+    },
+    /// A point could not be set up or its integration failed.
+    #[error(transparent)]
+    Run(#[from] StudyError),
+}
+
+/// One speed of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepPoint {
+    /// Input speed (rpm).
+    pub speed_rpm: f64,
+    /// Mesh frequencies (Hz) of stages 1 and 2.
+    pub mesh_frequency_hz: [f64; 2],
+    /// Ω_e1 = ω_e1 / ω_n.
+    pub omega_e1: f64,
+    /// Peak-to-peak of the DOF over the steady window (m).
+    pub peak_to_peak_m: f64,
+    /// RMS about the mean over the steady window (m).
+    pub rms_m: f64,
+    /// Mean over the steady window (m).
+    pub mean_m: f64,
+    /// Amplitudes (m) of the components at the stage-1 and stage-2 mesh frequencies.
+    pub mesh_harmonic_m: [f64; 2],
+    /// The DOF at the end of every stage-1 mesh period of the steady window (m).
+    pub strobe_m: Vec<f64>,
+    /// Its rate at the same instants (m/s).
+    pub strobe_rate_m_per_s: Vec<f64>,
+    /// Fraction of the steady window each element (mesh1, mesh2, bearings 1, 2, 4) is separated.
+    pub separated_fraction: [f64; 5],
+    /// The RK4 step used (τ) and steps per stage-1 mesh period.
+    pub dt_tau: f64,
+    /// Steps per stage-1 mesh period.
+    pub steps_per_period: usize,
+}
+
+impl SweepPoint {
+    /// The number of strobe samples that differ by more than `tolerance_m` from every earlier
+    /// one: 1 for a period-1 response, n for period n, many for quasi-periodic or chaotic motion.
+    pub fn distinct_strobe_points(&self, tolerance_m: f64) -> usize {
+        let mut distinct: Vec<f64> = Vec::new();
+        for &x in &self.strobe_m {
+            if distinct.iter().all(|d| (d - x).abs() > tolerance_m) {
+                distinct.push(x);
+            }
+        }
+        distinct.len()
+    }
+
+    /// max − min of the strobe samples (m).
+    pub fn strobe_spread_m(&self) -> f64 {
+        let (lo, hi) = self
+            .strobe_m
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+                (l.min(x), h.max(x))
+            });
+        if self.strobe_m.is_empty() {
+            0.0
+        } else {
+            hi - lo
+        }
+    }
+}
+
+/// The steady window of one point, every step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointSeries {
+    /// The point's speed (rpm).
+    pub speed_rpm: f64,
+    /// Sample spacing (s).
+    pub dt_s: f64,
+    /// Stage-1 mesh frequency (Hz).
+    pub mesh_frequency_hz: f64,
+    /// The DOF (m), a whole number of mesh periods.
+    pub values_m: Vec<f64>,
+}
+
+/// One direction of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepCurve {
+    /// Up or down (never `Both`).
+    pub direction: Direction,
+    /// The points in the order they were run.
+    pub points: Vec<SweepPoint>,
+    /// The steady series of the point nearest `SweepOptions::series_at_rpm`.
+    pub series: Option<PointSeries>,
+}
+
+/// Stage-1 mesh periods per common period of both meshes: ω_e2/ω_e1 = Z3/Z2 = p/q reduced.
+pub fn common_period_count(teeth: [u32; 4]) -> usize {
+    fn gcd(a: u32, b: u32) -> u32 {
+        if b == 0 { a } else { gcd(b, a % b) }
+    }
+    let g = gcd(teeth[1], teeth[2]).max(1);
+    (teeth[1] / g).max(1) as usize
+}
+
+/// Parses `MIN:MAX:N` into N speeds evenly spaced from MIN to MAX (rpm).
+pub fn parse_speed_range(spec: &str) -> Result<Vec<f64>, SweepError> {
+    let bad = |why: &str| {
+        SweepError::BadOption(format!(
+            "--speed-rpm {spec}: {why}; write MIN:MAX:N, e.g. 11000:33000:12"
+        ))
+    };
+    let parts: Vec<&str> = spec.split(':').collect();
+    let [lo, hi, n] = parts.as_slice() else {
+        return Err(bad("three fields separated by `:`"));
+    };
+    let lo: f64 = lo.trim().parse().map_err(|_| bad("MIN is not a number"))?;
+    let hi: f64 = hi.trim().parse().map_err(|_| bad("MAX is not a number"))?;
+    let n: usize = n
+        .trim()
+        .parse()
+        .map_err(|_| bad("N is not a whole number"))?;
+    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi >= lo) {
+        return Err(bad("speeds must be finite with 0 < MIN <= MAX"));
+    }
+    if n == 0 || n > 10_000 || (n == 1 && hi != lo) {
+        return Err(bad("N must be 1 (with MIN = MAX) to 10000"));
+    }
+    Ok((0..n)
+        .map(|k| {
+            if n == 1 {
+                lo
+            } else {
+                lo + (hi - lo) * k as f64 / (n - 1) as f64
+            }
+        })
+        .collect())
+}
+
+/// The gear masses a design's model uses, so every speed uses the same ones (geometry masses
+/// are computed once, not per speed).
+fn masses_of(model: &Model) -> MassOverride {
+    MassOverride {
+        gear_mass_kg: model.physical.gear_mass_kg,
+        gear_polar_inertia_kg_m2: model.physical.inertia_kg_m2,
+    }
+}
+
+/// Runs the sweep; `Both` runs the up and the down sweep in parallel (each is sequential,
+/// carrying its state, so the results do not depend on the thread count).
+pub fn sweep(
+    design: &Design,
+    masses: Option<MassOverride>,
+    opts: &SweepOptions,
+) -> Result<Vec<SweepCurve>, SweepError> {
+    if opts.speeds_rpm.is_empty() {
+        return Err(SweepError::BadOption("no speeds to sweep".into()));
+    }
+    if opts.steady_periods == 0 {
+        return Err(SweepError::BadOption(
+            "--periods: measure at least one mesh period".into(),
+        ));
+    }
+    if !(opts.max_dt_tau.is_finite() && opts.max_dt_tau > 0.0) {
+        return Err(SweepError::BadOption(format!(
+            "--dt-tau {}: a step > 0",
+            opts.max_dt_tau
+        )));
+    }
+    let mut up = opts.speeds_rpm.clone();
+    up.sort_by(f64::total_cmp);
+    let mut down = up.clone();
+    down.reverse();
+    match opts.direction {
+        Direction::Up => Ok(vec![run_curve(design, masses, opts, Direction::Up, &up)?]),
+        Direction::Down => Ok(vec![run_curve(
+            design,
+            masses,
+            opts,
+            Direction::Down,
+            &down,
+        )?]),
+        Direction::Both => {
+            let (a, b) = rayon::join(
+                || run_curve(design, masses, opts, Direction::Up, &up),
+                || run_curve(design, masses, opts, Direction::Down, &down),
+            );
+            Ok(vec![a?, b?])
+        }
+    }
+}
+
+fn run_curve(
+    design: &Design,
+    masses: Option<MassOverride>,
+    opts: &SweepOptions,
+    direction: Direction,
+    speeds: &[f64],
+) -> Result<SweepCurve, SweepError> {
+    let joint = opts.joint.unwrap_or(design.params.joint);
+    let q = common_period_count(design.params.gears.teeth);
+    let round_up = |n: usize| n.div_ceil(q) * q;
+    let (n_tr, n_st) = (
+        round_up(opts.transient_periods),
+        round_up(opts.steady_periods),
+    );
+    let series_index = opts.series_at_rpm.and_then(|s| {
+        speeds
+            .iter()
+            .enumerate()
+            .min_by(|a, b| (a.1 - s).abs().total_cmp(&(b.1 - s).abs()))
+            .map(|(i, _)| i)
+    });
+    let mut state: Option<[f64; 14]> = None;
+    let mut points = Vec::with_capacity(speeds.len());
+    let mut series = None;
+    for (i, &speed_rpm) in speeds.iter().enumerate() {
+        let mut params = design.params.clone();
+        params.load.input_speed_rpm = speed_rpm;
+        let origin = format!("{} at {speed_rpm} rpm", design.origin);
+        let d = Design::from_params(params, &origin)
+            .map_err(|source| SweepError::Design { speed_rpm, source })?;
+        let model = Model::new(&d.params, joint, masses);
+        let y0 = state.unwrap_or_else(|| model.initial_state(opts.init));
+        let keep = series_index == Some(i);
+        let (point, y_end, s) = run_point(&model, &origin, y0, opts, n_tr, n_st, q, keep)?;
+        state = Some(y_end);
+        points.push(point);
+        if s.is_some() {
+            series = s;
+        }
+    }
+    Ok(SweepCurve {
+        direction,
+        points,
+        series,
+    })
+}
+
+/// Runs one speed from `y0`; returns the point, the final (widened) state and, when asked,
+/// the steady series.
+#[allow(clippy::too_many_arguments)]
+fn run_point(
+    model: &Model,
+    origin: &str,
+    y0: [f64; 14],
+    opts: &SweepOptions,
+    n_tr: usize,
+    n_st: usize,
+    common: usize,
+    keep_series: bool,
+) -> Result<(SweepPoint, [f64; 14], Option<PointSeries>), SweepError> {
+    let wn = model.physical.omega_n_rad_s();
+    let w1 = model.dimless.omega_mesh[0];
+    if w1 <= 0.0 {
+        return Err(SweepError::BadOption(
+            "the mesh frequency must be > 0".into(),
+        ));
+    }
+    let period = std::f64::consts::TAU / w1;
+    let steps_per_period = (period / opts.max_dt_tau).ceil().max(1.0) as usize;
+    let h = period / steps_per_period as f64;
+    let total = (n_tr + n_st) as f64 * period;
+    // The simulation's own checks (RK4 stability, steps per excitation period) vet the step.
+    let study_err = |source: SimulationError| {
+        SweepError::Run(StudyError::Simulation {
+            origin: origin.to_string(),
+            source,
+        })
+    };
+    Simulation::new(
+        model.clone(),
+        SimOptions {
+            joint: Some(model.joint()),
+            duration_s: total / wn,
+            dt_tau: h,
+            ..SimOptions::default()
+        },
+    )
+    .map_err(study_err)?;
+    let run = PointRun {
+        model,
+        h,
+        steps_per_period,
+        strobe_steps: match opts.strobe {
+            Strobe::Mesh1 => steps_per_period,
+            Strobe::Common => steps_per_period * common,
+        },
+        n_tr,
+        n_st,
+        dof: opts.dof,
+        keep_series,
+    };
+    let (acc, y_end) = match model.joint() {
+        Joint::Rigid => {
+            let sys = model.rigid();
+            let (acc, y) = run
+                .drive(&sys, Model::narrow_rigid(&y0), Model::widen_rigid)
+                .map_err(study_err)?;
+            (acc, Model::widen_rigid(&y))
+        }
+        Joint::Flexible => {
+            let sys = model.flexible();
+            run.drive(&sys, y0, |y| *y).map_err(study_err)?
+        }
+    };
+    let b = model.physical.length_scale_m();
+    let n = acc.count.max(1) as f64;
+    let mean = acc.shift + acc.sum / n;
+    let var = (acc.sum_sq / n - (acc.sum / n).powi(2)).max(0.0);
+    let two_pi = std::f64::consts::TAU;
+    let point = SweepPoint {
+        speed_rpm: model.physical.input_speed_rad_s * 60.0 / two_pi,
+        mesh_frequency_hz: model.physical.mesh_frequency_rad_s.map(|w| w / two_pi),
+        omega_e1: w1,
+        peak_to_peak_m: (acc.max - acc.min) * b,
+        rms_m: var.sqrt() * b,
+        mean_m: mean * b,
+        mesh_harmonic_m: std::array::from_fn(|j| 2.0 * acc.harmonic[j].norm() / n * b),
+        strobe_m: acc.strobe.iter().map(|x| x * b).collect(),
+        strobe_rate_m_per_s: acc.strobe_rate.iter().map(|v| v * b * wn).collect(),
+        separated_fraction: acc.separated.map(|c| c as f64 / n),
+        dt_tau: h,
+        steps_per_period,
+    };
+    let series = keep_series.then(|| PointSeries {
+        speed_rpm: point.speed_rpm,
+        dt_s: h / wn,
+        mesh_frequency_hz: point.mesh_frequency_hz[0],
+        values_m: acc.series.iter().map(|x| x * b).collect(),
+    });
+    Ok((point, y_end, series))
+}
+
+/// What one point accumulates over its steady window (dimensionless).
+#[derive(Debug, Default)]
+struct Accumulated {
+    count: u64,
+    shift: f64,
+    sum: f64,
+    sum_sq: f64,
+    min: f64,
+    max: f64,
+    harmonic: [Complex<f64>; 2],
+    strobe: Vec<f64>,
+    strobe_rate: Vec<f64>,
+    separated: [u64; 5],
+    series: Vec<f64>,
+}
+
+struct PointRun<'a> {
+    model: &'a Model,
+    h: f64,
+    steps_per_period: usize,
+    strobe_steps: usize,
+    n_tr: usize,
+    n_st: usize,
+    dof: Dof,
+    keep_series: bool,
+}
+
+impl PointRun<'_> {
+    fn drive<const N: usize, S: OdeSystem<N>>(
+        &self,
+        sys: &S,
+        y0: [f64; N],
+        widen: impl Fn(&[f64; N]) -> [f64; 14],
+    ) -> Result<(Accumulated, [f64; N]), SimulationError> {
+        let d = &self.model.dimless;
+        let wn = self.model.physical.omega_n_rad_s();
+        let mut integ = Rk4::new(sys, 0.0, y0, self.h);
+        let k = self.dof.state_index();
+        let mut acc = Accumulated {
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+            ..Accumulated::default()
+        };
+        let start = self.n_tr * self.steps_per_period;
+        let end = (self.n_tr + self.n_st) * self.steps_per_period;
+        if self.keep_series {
+            acc.series.reserve(end - start);
+        }
+        let mut y = y0;
+        for step in 1..=end {
+            let tau = step as f64 * self.h;
+            y = match integ.advance_to(tau) {
+                Ok(y) => y,
+                Err(stop) => {
+                    return Err(SimulationError::Stopped {
+                        t_s: tau / wn,
+                        stop,
+                        stats: integ.stats(),
+                    });
+                }
+            };
+            // Samples at steps start+1 ..= end: n_st whole periods, each period's end included.
+            if step <= start {
+                continue;
+            }
+            let w = widen(&y);
+            let x = w[k];
+            if acc.count == 0 {
+                acc.shift = x;
+            }
+            acc.count += 1;
+            acc.sum += x - acc.shift;
+            acc.sum_sq += (x - acc.shift).powi(2);
+            acc.min = acc.min.min(x);
+            acc.max = acc.max.max(x);
+            for j in 0..2 {
+                let phase = d.omega_mesh[j] * tau;
+                acc.harmonic[j] += Complex::new(phase.cos(), phase.sin()) * x;
+            }
+            let contacts = [
+                Contact::of(w[0], d.beta_mesh[0]),
+                Contact::of(w[1], d.beta_mesh[1]),
+                Contact::of(w[2] - w[5], d.beta_b[0]),
+                Contact::of(w[3] - w[5], d.beta_b[1]),
+                Contact::of(w[4] - w[5], d.beta_b[2]),
+            ];
+            for (c, n) in contacts.iter().zip(acc.separated.iter_mut()) {
+                if *c == Contact::Separated {
+                    *n += 1;
+                }
+            }
+            if (step - start).is_multiple_of(self.strobe_steps) {
+                acc.strobe.push(x);
+                acc.strobe_rate.push(w[k + 7]);
+            }
+            if self.keep_series {
+                acc.series.push(x);
+            }
+        }
+        Ok((acc, y))
+    }
+}
+
+/// The linear-limit prediction (all gaps closed, ε = ε_i5 = 0) of a DOF's amplitudes (m) at the
+/// two mesh frequencies, from the receptance |(K − ω²M + iωC)⁻¹ F| with the transmission
+/// errors as forcing: e_j enters the mesh force k_j(v_j·q − e_j) + c_j(v_j·q̇ − ė_j), so it
+/// forces the coordinates with v_j (k_j + iω c_j) e_aj e^{iφ_j}.
+pub fn linear_mesh_amplitudes_m(p: &Physical, dof: Dof) -> [f64; 2] {
+    let sys = LinearSystem::new(p);
+    let n = sys.mass.nrows();
+    let [r1, r2, r3, r4] = p.pitch_radius_m;
+    // The mesh deflection vectors in physical coordinates θ1 θ2 θ4 x1 x2 x4 x5 (x6).
+    let mut v = [DVector::<f64>::zeros(n), DVector::<f64>::zeros(n)];
+    for (i, c) in [(0, r1), (1, -r2), (3, 1.0), (4, -1.0)] {
+        v[0][i] = c;
+    }
+    for (i, c) in [(1, r3), (2, -r4), (4, 1.0), (5, -1.0)] {
+        v[1][i] = c;
+    }
+    std::array::from_fn(|j| {
+        let w = p.mesh_frequency_rad_s[j];
+        let e = Complex::from_polar(p.transmission_error_m[j], p.transmission_error_phase_rad[j]);
+        let k_c = Complex::new(p.mesh_stiffness_n_per_m[j], w * p.mesh_damping_n_s_per_m[j]);
+        let a = DMatrix::from_fn(n, n, |r, c| {
+            Complex::new(
+                sys.stiffness[(r, c)] - w * w * sys.mass[(r, c)],
+                w * sys.damping[(r, c)],
+            )
+        });
+        let f = DVector::from_fn(n, |r, _| k_c * e * v[j][r]);
+        let Some(x) = a.lu().solve(&f) else {
+            return f64::INFINITY;
+        };
+        let along = |u: &DVector<f64>| -> Complex<f64> {
+            u.iter().zip(x.iter()).map(|(a, b)| b * *a).sum()
+        };
+        let value = match dof {
+            Dof::Delta1 => along(&v[0]) - if j == 0 { e } else { Complex::new(0.0, 0.0) },
+            Dof::Delta2 => along(&v[1]) - if j == 1 { e } else { Complex::new(0.0, 0.0) },
+            Dof::X1 => x[3],
+            Dof::X2 => x[4],
+            Dof::X4 => x[5],
+            Dof::X5 => x[6],
+            Dof::X6 => x[n - 1],
+        };
+        value.norm()
+    })
+}
+
+/// The design's masses as the model uses them (geometry masses included), for [`sweep`].
+pub fn model_masses(model: &Model) -> MassOverride {
+    masses_of(model)
+}

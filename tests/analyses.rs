@@ -1,0 +1,539 @@
+//! Parameter studies, the analytic box response, speed sweeps and spectra (MODEL.md 8-10):
+//! the physics checked in process, and the recordings of the CLI read back.
+
+use std::path::Path;
+use std::process::Command;
+use std::sync::atomic::AtomicBool;
+
+use geardyn::analysis::compare_box_response;
+use geardyn::analysis::spectrum::{amplitude_spectrum, fourier_component};
+use geardyn::analysis::study::{parse_variation, run_study, study_cases, vary_design};
+use geardyn::analysis::sweep::{
+    Direction, Dof, Strobe, SweepCurve, SweepOptions, linear_mesh_amplitudes_m, sweep,
+};
+use geardyn::design::{Design, Joint};
+use geardyn::dynamics::SimOptions;
+use geardyn::model::{InitialCondition, Physical};
+use geardyn::study::Prepared;
+
+fn ordinary() -> Design {
+    Design::builtin("ordinary").expect("built-in design")
+}
+
+/// `design` with each `key = value` applied through `--vary`'s editor.
+fn with(design: &Design, edits: &[(&str, f64)]) -> Design {
+    edits.iter().fold(design.clone(), |d, (k, v)| {
+        vary_design(&d, k, *v).unwrap_or_else(|e| panic!("{k} = {v}: {e}"))
+    })
+}
+
+/// The linear limit of MODEL.md 9.7: every gap closed, no stiffness variation (meshes and
+/// bearings), so the transmission errors are the only forcing.
+fn linear_limit(design: &Design) -> Design {
+    with(
+        design,
+        &[
+            ("mesh.half_backlash_m", 0.0),
+            ("bearings.half_clearance_m", 0.0),
+            ("mesh.stiffness_variation", 0.0),
+            ("bearings.stiffness_variation", 0.0),
+        ],
+    )
+}
+
+// ---------------------------------------------------------------- spectra
+
+/// A pure sinusoid on a window of whole periods: the Hann spectrum peaks on its bin with its
+/// amplitude (the coherent-gain correction), and the projection gives amplitude and phase.
+#[test]
+fn spectrum_of_a_sinusoid_peaks_at_its_frequency_with_its_amplitude() {
+    let (amp, f_hz, phase) = (3.7e-6, 1250.0, 0.6);
+    let dt = 1.0 / 50_000.0;
+    // 40 whole periods: 40 * 40 samples.
+    let n = 1600;
+    let x: Vec<f64> = (0..n)
+        .map(|k| 2.0e-6 + amp * (std::f64::consts::TAU * f_hz * k as f64 * dt - phase).cos())
+        .collect();
+    let s = amplitude_spectrum(&x, dt).expect("a spectrum");
+    let (f_peak, a_peak) = s.peak().expect("a peak");
+    assert!((f_peak - f_hz).abs() < 1e-9, "peak at {f_peak} Hz");
+    assert!(
+        (a_peak / amp - 1.0).abs() < 1e-9,
+        "Hann-corrected amplitude {a_peak} vs {amp}"
+    );
+    assert!(s.amplitude[0] < 1e-12 * amp.max(1.0), "the mean is removed");
+    let (a, psi) = fourier_component(&x, 0.0, dt, std::f64::consts::TAU * f_hz);
+    assert!((a / amp - 1.0).abs() < 1e-9 && (psi - phase).abs() < 1e-9);
+    // Half a period more and the peak is no longer the amplitude: the window matters.
+    let x2: Vec<f64> = (0..n + 20)
+        .map(|k| amp * (std::f64::consts::TAU * f_hz * k as f64 * dt).cos())
+        .collect();
+    let (_, a2) = amplitude_spectrum(&x2, dt)
+        .expect("a spectrum")
+        .peak()
+        .expect("a peak");
+    assert!(a2 < 0.9 * amp, "leakage off-bin: {a2} vs {amp}");
+}
+
+// ---------------------------------------------------------------- sweeps
+
+fn sweep_of(
+    design: &Design,
+    speeds: Vec<f64>,
+    strobe: Strobe,
+    transient_periods: usize,
+) -> Vec<SweepCurve> {
+    let opts = SweepOptions {
+        transient_periods,
+        joint: Some(Joint::Rigid),
+        speeds_rpm: speeds,
+        direction: Direction::Both,
+        dof: Dof::X2,
+        strobe,
+        ..SweepOptions::default()
+    };
+    sweep(design, None, &opts).expect("the sweep runs")
+}
+
+#[test]
+fn linear_sweep_equals_the_receptance_and_up_and_down_coincide() {
+    let d = linear_limit(&ordinary());
+    let speeds = vec![15_000.0, 22_350.0, 30_000.0];
+    let curves = sweep_of(&d, speeds.clone(), Strobe::Common, 1500);
+    let (up, down) = (&curves[0], &curves[1]);
+    for p in &up.points {
+        let mut params = d.params.clone();
+        params.load.input_speed_rpm = p.speed_rpm;
+        let phys = Physical::new(&params, Joint::Rigid, None);
+        let pred = linear_mesh_amplitudes_m(&phys, Dof::X2);
+        let q = down
+            .points
+            .iter()
+            .find(|q| q.speed_rpm == p.speed_rpm)
+            .expect("the same speed down");
+        println!(
+            "{} rpm: harmonics {:?} predicted {:?}; rms up {} down {}; strobe spread / pk-pk up {:e} down {:e}",
+            p.speed_rpm,
+            p.mesh_harmonic_m,
+            pred,
+            p.rms_m,
+            q.rms_m,
+            p.strobe_spread_m() / p.peak_to_peak_m,
+            q.strobe_spread_m() / q.peak_to_peak_m
+        );
+        for (j, (got, want)) in p.mesh_harmonic_m.iter().zip(&pred).enumerate() {
+            let rel = got / want - 1.0;
+            assert!(rel.abs() < 1e-3, "{} rpm mesh {j}: {rel:e}", p.speed_rpm);
+        }
+        let rms_pred = ((pred[0].powi(2) + pred[1].powi(2)) / 2.0).sqrt();
+        assert!((p.rms_m / rms_pred - 1.0).abs() < 1e-3);
+        assert!((p.rms_m / q.rms_m - 1.0).abs() < 1e-9, "up and down differ");
+        for c in [p, q] {
+            assert_eq!(c.distinct_strobe_points(1e-9 * c.peak_to_peak_m), 1);
+        }
+    }
+}
+
+/// The linear limit, sampled once per stage-1 mesh period with the stage-2 transmission error off
+/// (the only forcing is then at the stage-1 mesh frequency): one point per speed.
+#[test]
+fn linear_bifurcation_diagram_has_one_point_per_speed_at_the_mesh_period() {
+    let d = with(
+        &linear_limit(&ordinary()),
+        &[("mesh.transmission_error_m[1]", 0.0)],
+    );
+    let curves = sweep_of(&d, vec![30_000.0, 33_525.0], Strobe::Mesh1, 3000);
+    for c in &curves {
+        for p in &c.points {
+            assert_eq!(
+                p.distinct_strobe_points(1e-9 * p.peak_to_peak_m),
+                1,
+                "{} rpm",
+                p.speed_rpm
+            );
+        }
+    }
+}
+
+/// MODEL.md 10: at 1.5 x the default speed the ordinary design's stage-1 mesh separates. From
+/// rest (the down sweep's first point) the response is that rattling branch; the up sweep
+/// arrives from lower speeds in contact: two coexisting responses, so up and down may differ.
+/// Either way the stroboscopic samples spread over many points, by far more than the linear
+/// limit's at the same speed (one point to 1e-9).
+#[test]
+fn backlash_bifurcation_diagram_spreads_where_contacts_separate() {
+    let d = ordinary();
+    let speed = 1.5 * d.params.load.input_speed_rpm;
+    let opts = SweepOptions {
+        speeds_rpm: vec![0.9 * speed, speed],
+        direction: Direction::Both,
+        dof: Dof::X2,
+        init: InitialCondition::Rest,
+        ..SweepOptions::default()
+    };
+    let curves = sweep(&d, None, &opts).expect("the sweep runs");
+    let at = |c: &SweepCurve| {
+        c.points
+            .iter()
+            .find(|p| (p.speed_rpm - speed).abs() < 1e-6)
+            .expect("the 1.5 x point")
+            .clone()
+    };
+    let (up, down) = (at(&curves[0]), at(&curves[1]));
+    println!(
+        "1.5x: up sep {:?} pk-pk {:e} spread {:e}; down sep {:?} pk-pk {:e} spread {:e}",
+        up.separated_fraction,
+        up.peak_to_peak_m,
+        up.strobe_spread_m(),
+        down.separated_fraction,
+        down.peak_to_peak_m,
+        down.strobe_spread_m()
+    );
+    assert!(
+        down.separated_fraction[0] > 0.05,
+        "the rattling branch separates"
+    );
+    for p in [&up, &down] {
+        assert!(p.distinct_strobe_points(1e-9 * p.peak_to_peak_m) > 1);
+    }
+    // Sampled at the common period of both meshes, the backlash response still spreads over
+    // many points, where the linear limit gives one.
+    let common = sweep(
+        &d,
+        None,
+        &SweepOptions {
+            strobe: Strobe::Common,
+            ..opts.clone()
+        },
+    )
+    .expect("the sweep runs");
+    let down_common = at(&common[1]);
+    assert!(down_common.distinct_strobe_points(1e-9 * down_common.peak_to_peak_m) > 1);
+    let lin = sweep_of(&linear_limit(&d), vec![speed], Strobe::Common, 1500);
+    let p = &lin[0].points[0];
+    assert_eq!(p.distinct_strobe_points(1e-9 * p.peak_to_peak_m), 1);
+    assert!(down_common.strobe_spread_m() > 1e3 * p.strobe_spread_m());
+}
+
+/// The sweep is independent of the thread count (the up and down sweeps are the parallel part).
+#[test]
+fn sweep_results_do_not_depend_on_the_thread_count() {
+    let d = ordinary();
+    let opts = SweepOptions {
+        speeds_rpm: vec![20_000.0, 25_000.0],
+        transient_periods: 15,
+        steady_periods: 15,
+        ..SweepOptions::default()
+    };
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a pool")
+        .install(|| sweep(&d, None, &opts).expect("the sweep runs"));
+    let many = sweep(&d, None, &opts).expect("the sweep runs");
+    assert_eq!(one, many);
+}
+
+// ---------------------------------------------------------------- the analytic box response
+
+/// The analytic box response (m56 on K_n, C_n) within 0.5 % of the simulated rigid-joint box.
+///
+/// Why this case is physically a single-degree-of-freedom box: the interference is at
+/// ω_L = 200 rad/s, far below the box mode (√(K_n/m56) = 1414 rad/s) and two decades below
+/// the shaft-bearing and gear modes (≥ 14 000 rad/s). There the shafts follow the box
+/// quasi-statically: their mesh deflections do not change (every shaft moves with the box) and
+/// the bearings stay loaded, so the only effect of the gear train is its mass riding on the box,
+/// (M_tot − m56) ω² / K_n ≈ 0.2 % of the stiffness. The box starts from the static
+/// equilibrium and settles for 0.15 s (decay e^(−64 t), 1e-4 of the start) before the steady
+/// window, which holds four whole periods of ω_L, so the mesh-frequency vibration (tens of
+/// kHz) does not leak into the projection.
+#[test]
+fn analytic_box_response_matches_the_simulated_rigid_box_within_half_a_percent() {
+    let d = with(
+        &ordinary(),
+        &[
+            ("interference.low_amplitude_n", 100.0),
+            ("interference.low_frequency_rad_s", 200.0),
+            ("interference.high_amplitude_n", 0.0),
+        ],
+    );
+    let opts = SimOptions {
+        joint: Some(Joint::Rigid),
+        duration_s: 0.3,
+        init: InitialCondition::Static,
+        ..SimOptions::default()
+    };
+    let prepared = Prepared::new(&d, opts).expect("valid options");
+    let cmp = compare_box_response(&prepared, 100).expect("the run");
+    assert_eq!(cmp.components.len(), 1);
+    let c = cmp.components[0];
+    println!("{c:?}");
+    assert!(c.periods >= 4);
+    assert!(
+        (c.amplitude_ratio() - 1.0).abs() < 0.005,
+        "simulated / analytic = {}",
+        c.amplitude_ratio()
+    );
+    assert!((c.simulated_phase_rad - c.analytic_phase_rad).abs() < 0.005);
+    // And the mass the analytic model leaves out accounts for the remaining difference.
+    let p = &prepared.model().physical;
+    let added = (p.total_mass_kg() - p.box_mass_kg - p.base_mass_kg) * 200.0_f64.powi(2)
+        / p.ground_stiffness_n_per_m;
+    assert!((c.amplitude_ratio() - 1.0 - added).abs() < 0.25 * added);
+}
+
+// ---------------------------------------------------------------- parameter studies
+
+/// MODEL.md 10, Fig. 7 (rigid joint): lower C_n raises the shaft amplitudes, visibly in the
+/// start-up transient. The start-up peaks of shafts 1 and 2 and of the box rise as C_n falls,
+/// and so do the shaft amplitudes over the second half (where the start-up's slow ground mode
+/// is still ringing).
+#[test]
+fn vary_ground_damping_raises_start_up_peaks_as_it_falls() {
+    let v = parse_variation("ground_damping_n_s_per_m=7071,3535,1768,884").expect("a variation");
+    assert_eq!(v.values, vec![7071.0, 3535.0, 1768.0, 884.0]);
+    let cases = study_cases(&[ordinary()], &[Joint::Rigid], Some(&v)).expect("cases");
+    assert_eq!(
+        cases[3].varied,
+        Some(("ground.damping_n_s_per_m".to_string(), 884.0))
+    );
+    assert_eq!(cases[3].design.params.ground.damping_n_s_per_m, 884.0);
+    let opts = SimOptions {
+        duration_s: 0.03,
+        ..SimOptions::default()
+    };
+    let results = run_study(&cases, opts, &AtomicBool::new(false)).expect("the study runs");
+    for pair in results.windows(2) {
+        let (hi_c, lo_c) = (&pair[0].summary, &pair[1].summary);
+        for k in [2, 3, 5] {
+            assert!(
+                lo_c.startup_peak_m[k] > hi_c.startup_peak_m[k],
+                "start-up peak of DOF {k}"
+            );
+        }
+        for k in [2, 3, 4, 5] {
+            assert!(lo_c.dof[k].peak_to_peak > hi_c.dof[k].peak_to_peak);
+        }
+    }
+}
+
+/// `--vary` edits any key, keeps integer keys whole, and names the key in every error.
+#[test]
+fn vary_reaches_every_key_and_names_it_in_errors() {
+    let d = ordinary();
+    for (key, value) in [
+        ("ground.stiffness_n_per_m", 6.0e7),
+        ("box_base_joint.stiffness_n_per_m", 1.0e8),
+        ("box_base_joint.damping_n_s_per_m", 1000.0),
+        ("box.mass_kg", 12.0),
+        ("base.mass_kg", 8.0),
+        ("load.input_speed_rpm", 30_000.0),
+        ("load.input_torque_n_m", 10.0),
+        ("gears.mass_kg[1]", 1.0),
+    ] {
+        let v = vary_design(&d, key, value).unwrap_or_else(|e| panic!("{key}: {e}"));
+        assert_ne!(v.params, d.params, "{key} changed nothing");
+    }
+    let v = vary_design(&d, "box.mass_kg", 12.0).expect("valid");
+    assert_eq!(v.params.housing.mass_kg, 12.0);
+    let err = |key: &str, value: f64| {
+        let e = vary_design(&d, key, value).expect_err("an error");
+        let mut msg = e.to_string();
+        let mut src = std::error::Error::source(&e);
+        while let Some(s) = src {
+            msg.push_str(&format!(": {s}"));
+            src = s.source();
+        }
+        msg
+    };
+    assert!(err("ground.dampng_n_s_per_m", 1.0).contains("ground.dampng_n_s_per_m"));
+    assert!(err("box.mass_kg", -1.0).contains("box.mass_kg"));
+    assert!(err("gears.teeth[0]", 17.5).contains("gears.teeth"));
+    assert!(err("gears.mass_kg[7]", 1.0).contains("gears.mass_kg"));
+    assert!(parse_variation("box.mass_kg=1,x").is_err());
+}
+
+// ---------------------------------------------------------------- recordings read back
+
+fn geardyn_ok(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_geardyn"))
+        .args(args)
+        .output()
+        .expect("the geardyn binary starts");
+    assert!(
+        out.status.success(),
+        "geardyn {args:?} failed with {:?}:\n{}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn geardyn_code(args: &[&str]) -> Option<i32> {
+    Command::new(env!("CARGO_BIN_EXE_geardyn"))
+        .args(args)
+        .output()
+        .expect("the geardyn binary starts")
+        .status
+        .code()
+}
+
+/// The entity paths of the single recording in `path`.
+fn entities(path: &Path) -> Vec<String> {
+    use rerun::ChunkStoreConfig;
+    use rerun::dataframe::QueryEngine;
+    let engines = QueryEngine::from_rrd_filepath(&ChunkStoreConfig::DEFAULT, path)
+        .unwrap_or_else(|e| panic!("{} loads: {e:#}", path.display()));
+    let recs: Vec<_> = engines
+        .into_iter()
+        .filter(|(id, _)| id.is_recording())
+        .collect();
+    assert_eq!(recs.len(), 1, "one recording");
+    recs[0]
+        .1
+        .iter_entity_paths_sorted(&"/**".parse().expect("a filter"))
+        .map(|e| e.to_string())
+        .collect()
+}
+
+fn has(all: &[String], entity: &str) {
+    assert!(
+        all.iter().any(|e| e == entity),
+        "{entity} missing; have {:?}",
+        &all[..all.len().min(40)]
+    );
+}
+
+#[test]
+fn study_recording_and_csv_hold_every_value() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let rrd = dir.path().join("study.rrd");
+    let csv = dir.path().join("amplitudes.csv");
+    let out = geardyn_ok(&[
+        "study",
+        "--design",
+        "ordinary",
+        "--vary",
+        "ground.damping_n_s_per_m=7071,884",
+        "--joint",
+        "both",
+        "--duration",
+        "0.01",
+        "--csv",
+        csv.to_str().expect("UTF-8"),
+        "--save",
+        rrd.to_str().expect("UTF-8"),
+    ]);
+    assert!(out.contains("ordinary rigid ground.damping_n_s_per_m=884"));
+    let all = entities(&rrd);
+    for joint in ["flexible", "rigid"] {
+        for value in ["7071", "884"] {
+            for dof in ["x2", "x5", "delta1"] {
+                has(
+                    &all,
+                    &format!("/study/ordinary/{joint}/ground.damping_n_s_per_m/{value}/{dof}"),
+                );
+            }
+        }
+    }
+    has(&all, "/notes");
+    let text = std::fs::read_to_string(&csv).expect("the CSV");
+    // Header + 4 cases x 7 DOFs.
+    assert_eq!(text.lines().count(), 1 + 4 * 7);
+    // Bad input exits with 2 and names the key.
+    assert_eq!(
+        geardyn_code(&[
+            "study",
+            "--design",
+            "ordinary",
+            "--vary",
+            "ground.nope=1",
+            "--save",
+            rrd.to_str().expect("UTF-8")
+        ]),
+        Some(2)
+    );
+    assert_eq!(
+        geardyn_code(&[
+            "study",
+            "--design",
+            "ordinary",
+            "--vary",
+            "box.mass_kg=-3",
+            "--save",
+            rrd.to_str().expect("UTF-8")
+        ]),
+        Some(2)
+    );
+}
+
+#[test]
+fn box_response_and_sweep_recordings_hold_their_entities() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let rrd = dir.path().join("box.rrd");
+    let out = geardyn_ok(&[
+        "box-response",
+        "--design",
+        "ordinary",
+        "--duration",
+        "0.05",
+        "--save",
+        rrd.to_str().expect("UTF-8"),
+    ]);
+    assert!(out.contains("low") && out.contains("high"));
+    let all = entities(&rrd);
+    for e in [
+        "/box/simulated",
+        "/box/analytic",
+        "/box/analytic_steady",
+        "/notes",
+    ] {
+        has(&all, e);
+    }
+    let rrd = dir.path().join("sweep.rrd");
+    let csv = dir.path().join("sweep.csv");
+    geardyn_ok(&[
+        "sweep",
+        "--design",
+        "ordinary",
+        "--speed-rpm",
+        "20000:24000:3",
+        "--transient-periods",
+        "15",
+        "--periods",
+        "15",
+        "--csv",
+        csv.to_str().expect("UTF-8"),
+        "--save",
+        rrd.to_str().expect("UTF-8"),
+    ]);
+    let all = entities(&rrd);
+    for dir in ["up", "down"] {
+        for e in [
+            format!("/sweep/{dir}/peak_to_peak"),
+            format!("/sweep/{dir}/rms"),
+            format!("/bifurcation/{dir}"),
+            format!("/poincare/{dir}"),
+            format!("/spectrum/{dir}/amplitude"),
+            format!("/spectrum/{dir}/mesh_harmonics"),
+        ] {
+            has(&all, &e);
+        }
+    }
+    assert_eq!(
+        std::fs::read_to_string(&csv).expect("CSV").lines().count(),
+        1 + 6
+    );
+    assert_eq!(
+        geardyn_code(&[
+            "sweep",
+            "--design",
+            "ordinary",
+            "--speed-rpm",
+            "3:1:4",
+            "--save",
+            rrd.to_str().expect("UTF-8")
+        ]),
+        Some(2)
+    );
+}
