@@ -1068,3 +1068,33 @@ fn failed_runs_leave_no_recording_and_no_partial_file() {
     ];
     check_failures(d, &cases);
 }
+
+/// `geardyn modes` records every mode shape: one transform row per frame of every mode on each
+/// body, one "current mode" note per mode, the notes table, and a blueprint.
+#[test]
+fn modes_recording_animates_every_mode() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("modes.rrd");
+    let out = geardyn(&["modes", "--design", "ordinary", "--save", path_str(&path)]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("181514.0"), "{stdout}");
+    let file = RawFile::read(&path);
+    let rec = file.recording();
+    let modes = 8;
+    let frames = modes * geardyn::record::FRAMES_PER_MODE;
+    for body in ["housing", "base", "shaft_2", "shaft_2/gear_2"] {
+        assert_eq!(
+            rec.temporal_rows(&format!("/ordinary/machine/{body}")),
+            frames,
+            "{body}"
+        );
+    }
+    assert_eq!(rec.temporal_rows("/modes/current"), modes);
+    assert!(rec.entities().contains("/notes"));
+    assert_eq!(file.stores_of(StoreKind::Blueprint).len(), 1);
+}

@@ -19,7 +19,6 @@ use geardyn::design::{Design, Joint};
 use geardyn::dynamics::{IntegratorKind, SimOptions};
 use geardyn::model::InitialCondition;
 use geardyn::output::TextOutput;
-use geardyn::record::Sink;
 use geardyn::record::analyses::{SpectrumRecord, write_box_response, write_study, write_sweep};
 use geardyn::study::Prepared;
 
@@ -184,33 +183,9 @@ fn bad(e: impl std::fmt::Display) -> anyhow::Error {
     BadArgument(e.to_string()).into()
 }
 
-fn rerun_on_path() -> bool {
-    std::env::var_os("PATH")
-        .is_some_and(|paths| std::env::split_paths(&paths).any(|dir| dir.join("rerun").is_file()))
-}
+use super::run::sink;
 
-/// The recording's sink: `--save`, else a spawned viewer, else a default file.
-fn sink(save: &Option<PathBuf>, default_name: &str) -> anyhow::Result<Sink> {
-    let path = match save {
-        Some(p) => p.clone(),
-        None if rerun_on_path() => return Ok(Sink::Viewer),
-        None => {
-            eprintln!(
-                "note: the Rerun viewer is not on PATH (pip install rerun-sdk==0.36.3); saving to {default_name}"
-            );
-            PathBuf::from(default_name)
-        }
-    };
-    if path.extension().and_then(|e| e.to_str()) != Some("rrd") {
-        return Err(bad(format!(
-            "--save {}: the recording must end in .rrd",
-            path.display()
-        )));
-    }
-    Sink::file(&path).context("reserving the recording file")
-}
-
-fn report_written(written: Option<PathBuf>) {
+pub(super) fn report_written(written: Option<PathBuf>) {
     match written {
         Some(p) => println!(
             "\nrecording: {} (open it with `rerun {}`)",

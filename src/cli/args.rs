@@ -39,6 +39,8 @@ pub enum Command {
     VrMap(super::resonance::VrMapArgs),
     /// Vibrational resonance: Q over a list of F_H at fixed ω_H, ω_L (the resonance signature).
     VrCurve(super::resonance::VrCurveArgs),
+    /// Natural frequencies and mode shapes of the linearised model, animated in 3D.
+    Modes(super::modes::ModesArgs),
 }
 
 /// `geardyn designs ...`
@@ -122,7 +124,7 @@ pub struct CompareArgs {
 #[error("{0}")]
 pub struct BadArgument(pub String);
 
-fn parse_joint(s: &str) -> Result<Joint, String> {
+pub(super) fn parse_joint(s: &str) -> Result<Joint, String> {
     s.parse()
 }
 

@@ -3,6 +3,7 @@
 mod analyses;
 mod args;
 mod designs;
+mod modes;
 mod resonance;
 mod run;
 
@@ -19,6 +20,7 @@ const EXIT_NUMERICS: u8 = 3;
 
 /// Parses the arguments, runs the command and turns errors into messages and exit codes.
 pub fn main() -> ExitCode {
+    quiet_on_closed_stdout();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Designs(a) => designs::run(a),
@@ -29,6 +31,7 @@ pub fn main() -> ExitCode {
         Command::Sweep(a) => analyses::sweep_cmd(a),
         Command::VrMap(a) => resonance::vr_map(a),
         Command::VrCurve(a) => resonance::vr_curve(a),
+        Command::Modes(a) => modes::run(a),
     };
     match result {
         Ok(code) => code,
@@ -37,6 +40,24 @@ pub fn main() -> ExitCode {
             ExitCode::from(exit_code(&e))
         }
     }
+}
+
+/// `geardyn ... | head` closes stdout early: end quietly (exit 141, as for SIGPIPE) instead of
+/// printing a panic. Output files not yet renamed into place stay absent, as after Ctrl-C twice.
+fn quiet_on_closed_stdout() {
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let payload = info.payload();
+        let message = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if message.contains("failed printing to stdout") {
+            std::process::exit(141);
+        }
+        default_hook(info);
+    }));
 }
 
 /// Bad input gives 2, numerical trouble 3, anything else 1.

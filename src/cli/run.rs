@@ -55,7 +55,7 @@ fn rerun_on_path() -> bool {
 }
 
 /// The recording's sink: `--save`, else a spawned viewer, else a default file.
-fn sink(save: &Option<PathBuf>, default_name: &str) -> anyhow::Result<Sink> {
+pub(super) fn sink(save: &Option<PathBuf>, default_name: &str) -> anyhow::Result<Sink> {
     let path = match save {
         Some(p) => p.clone(),
         None if rerun_on_path() => return Ok(Sink::Viewer),

@@ -7,6 +7,7 @@
 pub mod analyses;
 mod blueprint;
 mod error;
+mod modes;
 mod notes;
 mod palette;
 pub mod resonance;
@@ -14,6 +15,7 @@ mod scene;
 mod series;
 
 pub use error::RecordError;
+pub use modes::{FRAMES_PER_MODE, dominant_coordinates, write_modes_recording};
 pub use palette::design_color;
 pub use series::signal_paths;
 

@@ -44,8 +44,17 @@ pub(super) fn log_coordinates(
 
 /// Every part's mesh, once, static, coloured by material.
 pub(super) fn log_machine(rec: &RecordingStream, run: &RecordedRun<'_>) -> Result<(), RecordError> {
-    let name = run.design.name();
-    for part in run.machine.parts() {
+    log_parts(rec, run.design.name(), run.machine)
+}
+
+/// Every part of `machine` under `/{design}/machine/...`, once, static.
+pub(crate) fn log_parts(
+    rec: &RecordingStream,
+    design: &str,
+    machine: &Machine,
+) -> Result<(), RecordError> {
+    let name = design;
+    for part in machine.parts() {
         let [r, g, b] = part.rgb();
         let mesh = rerun::Mesh3D::new(part.positions())
             .with_triangle_indices(part.indices().iter().copied())
@@ -69,37 +78,34 @@ fn display_angle_rad(gear: usize, t_s: f64, nominal_rad_s: &[f64; 4], r: &Respon
     (sense * angle).rem_euclid(std::f64::consts::TAU)
 }
 
-/// The vertical displacement (m) of a body.
-fn vertical_m(body: Body, r: &Response) -> f64 {
+/// Where every body is at one frame: vertical displacements x1, x2, x4, x5, x6 (m) and the
+/// displayed rotation of gears 1..4 about +Y (rad).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Pose {
+    pub vertical_m: [f64; 5],
+    pub gear_angle_rad: [f64; 4],
+}
+
+fn pose_vertical_m(body: Body, p: &Pose) -> f64 {
     match body {
-        Body::Shaft1 | Body::Gear1 => r.x_m[0],
-        Body::Shaft2 | Body::Gear2 | Body::Gear3 => r.x_m[1],
-        Body::Shaft4 | Body::Gear4 => r.x_m[2],
-        Body::Housing => r.x_m[3],
-        Body::Base => r.x_m[4],
+        Body::Shaft1 | Body::Gear1 => p.vertical_m[0],
+        Body::Shaft2 | Body::Gear2 | Body::Gear3 => p.vertical_m[1],
+        Body::Shaft4 | Body::Gear4 => p.vertical_m[2],
+        Body::Housing => p.vertical_m[3],
+        Body::Base => p.vertical_m[4],
     }
 }
 
-/// Transforms of every body, one `send_columns` call per entity.
-pub(super) fn log_motion(
+/// Transforms of every body over `poses`, one `send_columns` call per entity; `times` gives
+/// the time columns (one row per pose).
+pub(crate) fn log_poses(
     rec: &RecordingStream,
-    run: &RecordedRun<'_>,
+    design: &str,
+    machine: &Machine,
+    times: impl Fn() -> Vec<TimeColumn>,
+    poses: &[Pose],
     magnify: f64,
 ) -> Result<(), RecordError> {
-    let name = run.design.name();
-    let frames: Vec<&Response> = run
-        .samples
-        .iter()
-        .step_by(run.motion_stride.max(1))
-        .collect();
-    let times = || {
-        [
-            TimeColumn::new_duration_secs("sim_time", frames.iter().map(|r| r.t_s)),
-            TimeColumn::new_duration_secs("tau", frames.iter().map(|r| r.tau)),
-        ]
-    };
-    let nominal = run.model.nominal_speed_rad_s();
-    let machine: &Machine = run.machine;
     for body in Body::ALL {
         let rest = machine.world_from_body_at_rest(body);
         // Gears are children of their shaft: their translation is relative to it, and the
@@ -111,9 +117,9 @@ pub(super) fn log_motion(
             }
             None => (rest, true),
         };
-        let translations = frames.iter().map(|r| {
+        let translations = poses.iter().map(|p| {
             let dz = if moves {
-                magnify * vertical_m(body, r)
+                magnify * pose_vertical_m(body, p)
             } else {
                 0.0
             };
@@ -121,15 +127,45 @@ pub(super) fn log_motion(
         });
         let mut transform = rerun::Transform3D::update_fields().with_many_translation(translations);
         if let Some(gear) = body.gear_index() {
-            transform = transform.with_many_quaternion(frames.iter().map(|r| {
-                glam::Quat::from_rotation_y(display_angle_rad(gear, r.t_s, &nominal, r) as f32)
-            }));
+            transform = transform.with_many_quaternion(
+                poses
+                    .iter()
+                    .map(|p| glam::Quat::from_rotation_y(p.gear_angle_rad[gear] as f32)),
+            );
         }
         rec.send_columns(
-            body_path(name, body),
+            body_path(design, body),
             times(),
             transform.columns_of_unit_batches()?,
         )?;
     }
     Ok(())
+}
+
+/// Transforms of every body over the run's motion frames.
+pub(super) fn log_motion(
+    rec: &RecordingStream,
+    run: &RecordedRun<'_>,
+    magnify: f64,
+) -> Result<(), RecordError> {
+    let frames: Vec<&Response> = run
+        .samples
+        .iter()
+        .step_by(run.motion_stride.max(1))
+        .collect();
+    let times = || {
+        vec![
+            TimeColumn::new_duration_secs("sim_time", frames.iter().map(|r| r.t_s)),
+            TimeColumn::new_duration_secs("tau", frames.iter().map(|r| r.tau)),
+        ]
+    };
+    let nominal = run.model.nominal_speed_rad_s();
+    let poses: Vec<Pose> = frames
+        .iter()
+        .map(|r| Pose {
+            vertical_m: r.x_m,
+            gear_angle_rad: std::array::from_fn(|g| display_angle_rad(g, r.t_s, &nominal, r)),
+        })
+        .collect();
+    log_poses(rec, run.design.name(), run.machine, times, &poses, magnify)
 }
