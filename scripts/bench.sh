@@ -51,6 +51,19 @@ rec_line=$(grep -m1 '^recording:' "$tmp/compare.txt" || true)
 rec_mb=$(printf '%s\n' "$rec_line" | sed -n 's/.*(\([0-9.]*\) MB, .*/\1/p')
 rec_s=$(printf '%s\n' "$rec_line" | sed -n 's/.* MB, \([0-9.]*\) s[;)].*/\1/p')
 
+# Q-map cells per second: a 16 x 16 map of one design on 1 and on 2 threads.
+echo "running vr-map 16x16 on 1 and 2 threads..." >&2
+map_cells_per_s() {
+    local start end
+    start=$(date +%s.%N)
+    RAYON_NUM_THREADS="$1" "$bin" vr-map --designs ordinary --grid 16x16 --csv "$tmp/q.csv" >/dev/null 2>&1
+    end=$(date +%s.%N)
+    awk -v a="$start" -v b="$end" 'BEGIN { printf "%.0f", 256 / (b - a) }'
+}
+q1=$(map_cells_per_s 1)
+q2=$(map_cells_per_s 2)
+q64=$(awk -v r="$q2" 'BEGIN { if (r > 0) printf "%.1f", 4096 / r; else print "?" }')
+
 row() { printf '| %-52s | %22s |\n' "$1" "$2"; }
 printf '| %-52s | %22s |\n' "figure" "value"
 printf '|%s|%s|\n' "$(printf -- '-%.0s' $(seq 54))" "$(printf -- '-%.0s' $(seq 24))"
@@ -62,4 +75,6 @@ row "simulate ordinary 0.05 s: wall time [s]" "${t005:-?}"
 row "simulate ordinary 0.25 s: wall time [s]" "${t025:-?}"
 row "compare --save recording size [MB]" "${rec_mb:-?}"
 row "compare --save recording time [s]" "${rec_s:-?}"
-row "Q-map figures" "n/a (not implemented)"
+row "Q map (16x16, ordinary): cells per s, 1 thread" "$q1"
+row "Q map (16x16, ordinary): cells per s, 2 threads" "$q2"
+row "Q map 64x64, one design, 2 threads: projected [s]" "$q64"
