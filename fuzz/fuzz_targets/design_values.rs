@@ -1,0 +1,116 @@
+//! Fuzz target `design_values`: the ordinary design with arbitrary numbers in its fields.
+//!
+//! Text fuzzing (`design_file`) rarely produces a complete design, so the physics behind the
+//! parser is seldom reached; here every input is a list of (field, value) pairs written into the
+//! ordinary design's numeric fields. A design that passes `Design::from_params` is set up as a
+//! simulation, its warnings computed and 100 RK4 steps run: no panic, and every output finite
+//! or the run reports an error.
+
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+use geardyn::design::{Design, DesignParams, Joint};
+use geardyn::dynamics::{IntegratorKind, SimOptions, Simulation, warnings};
+use geardyn::model::Model;
+
+/// The numeric fields the fuzzer may set, as mutable references.
+fn fields(p: &mut DesignParams) -> Vec<&mut f64> {
+    let mut v: Vec<&mut f64> = Vec::new();
+    let g = &mut p.gears;
+    v.extend([
+        &mut g.module_m,
+        &mut g.face_width_m,
+        &mut g.pressure_angle_deg,
+    ]);
+    v.extend(g.mass_kg.iter_mut());
+    let m = &mut p.mesh;
+    v.extend(m.stiffness_n_per_m.iter_mut());
+    v.extend(m.stiffness_variation.iter_mut());
+    v.extend(m.damping_n_s_per_m.iter_mut());
+    v.extend(m.half_backlash_m.iter_mut());
+    v.extend(m.transmission_error_m.iter_mut());
+    v.extend(m.transmission_error_phase_rad.iter_mut());
+    let b = &mut p.bearings;
+    v.extend(b.stiffness_n_per_m.iter_mut());
+    v.extend(b.stiffness_variation.iter_mut());
+    v.extend(b.stiffness_frequency_rad_s.iter_mut());
+    v.extend(b.damping_n_s_per_m.iter_mut());
+    v.extend(b.half_clearance_m.iter_mut());
+    v.extend([&mut p.housing.mass_kg, &mut p.base.mass_kg]);
+    v.extend([
+        &mut p.box_base_joint.stiffness_n_per_m,
+        &mut p.box_base_joint.damping_n_s_per_m,
+        &mut p.ground.stiffness_n_per_m,
+        &mut p.ground.damping_n_s_per_m,
+        &mut p.load.input_torque_n_m,
+        &mut p.load.input_speed_rpm,
+    ]);
+    let i = &mut p.interference;
+    v.extend([
+        &mut i.low_amplitude_n,
+        &mut i.low_frequency_rad_s,
+        &mut i.high_amplitude_n,
+        &mut i.high_frequency_rad_s,
+    ]);
+    v
+}
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(base) = Design::builtin("ordinary") else {
+        return;
+    };
+    let mut p = base.params;
+    let (flags, pairs) = data.split_at(data.len().min(1));
+    let flags = flags.first().copied().unwrap_or(0);
+    p.joint = if flags & 1 == 0 {
+        Joint::Flexible
+    } else {
+        Joint::Rigid
+    };
+    p.load.gravity = flags & 2 == 0;
+    for chunk in pairs.chunks_exact(9) {
+        let mut f = fields(&mut p);
+        let n = f.len();
+        let value = f64::from_le_bytes(chunk[1..9].try_into().unwrap_or([0; 8]));
+        *f[usize::from(chunk[0]) % n] = value;
+    }
+    if flags & 4 != 0 {
+        for (k, z) in p.gears.teeth.iter_mut().enumerate() {
+            *z = 5 + (u32::from(flags) * 37 * (k as u32 + 1)) % 996;
+        }
+    }
+    let Ok(design) = Design::from_params(p, "fuzz") else {
+        return;
+    };
+    let p = &design.params;
+    let model = Model::new(p, p.joint, None);
+    let options = SimOptions {
+        duration_s: 1.0 / model.physical.omega_n_rad_s(),
+        dt_tau: 0.01,
+        integrator: IntegratorKind::Rk4,
+        ..SimOptions::default()
+    };
+    let Ok(sim) = Simulation::new(model, options) else {
+        return;
+    };
+    for w in warnings(&sim) {
+        let _ = design.locate(w).to_string();
+    }
+    let mut finite = true;
+    let result = sim.run(|r| {
+        let all = r
+            .delta_m
+            .iter()
+            .chain(&r.x_m)
+            .chain(&r.v_m_per_s)
+            .chain(&r.mesh_force_n)
+            .chain(&r.bearing_force_n);
+        finite &= all.into_iter().all(|v| v.is_finite());
+        std::ops::ControlFlow::Continue(())
+    });
+    assert!(
+        result.is_err() || finite,
+        "a run that completed gave a non-finite output without reporting it"
+    );
+});
