@@ -110,16 +110,7 @@ impl RunningSummary {
 
     /// Adds one output.
     pub fn push(&mut self, r: &Response) {
-        let v = [
-            r.delta_m[0],
-            r.delta_m[1],
-            r.x_m[0],
-            r.x_m[1],
-            r.x_m[2],
-            r.x_m[3],
-            r.x_m[4],
-        ];
-        self.push_values(r.t_s, v, &r.contact);
+        self.push_values(r.t_s, r.summary_values_m(), &r.contact);
     }
 
     /// Adds one output given as δ1, δ2, x1, x2, x4, x5, x6 (m) and the contact states.

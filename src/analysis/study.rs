@@ -392,15 +392,7 @@ pub fn run_study(
             sim.run(|r| {
                 summary.push(r);
                 if r.t_s < half_s {
-                    let v = [
-                        r.delta_m[0],
-                        r.delta_m[1],
-                        r.x_m[0],
-                        r.x_m[1],
-                        r.x_m[2],
-                        r.x_m[3],
-                        r.x_m[4],
-                    ];
+                    let v = r.summary_values_m();
                     for i in 0..7 {
                         lo[i] = lo[i].min(v[i]);
                         hi[i] = hi[i].max(v[i]);

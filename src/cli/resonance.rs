@@ -359,27 +359,19 @@ pub fn vr_map(a: VrMapArgs) -> anyhow::Result<ExitCode> {
         start.elapsed().as_secs_f64(),
         rayon::current_num_threads()
     );
-    if let Some(mut out) = csv.take() {
-        let w = out.writer();
-        let mut write = || -> std::io::Result<()> {
-            writeln!(w, "design,omega_h_rad_s,omega_l_rad_s,q")?;
-            for ((design, _), map) in setups.iter().zip(&maps) {
-                for p in &map.points {
-                    writeln!(
-                        w,
-                        "{},{},{},{}",
-                        design.name(),
-                        p.omega_h_rad_s,
-                        p.omega_l_rad_s,
-                        p.q
-                    )?;
-                }
-            }
-            Ok(())
-        };
-        write().map_err(|e| out.error(e))?;
-        let path = out.finish().context("finishing the CSV")?;
-        println!("csv: {}", path.display());
+    if let Some(out) = csv.take() {
+        let rows = setups.iter().zip(&maps).flat_map(|((design, _), map)| {
+            map.points.iter().map(move |p| {
+                format!(
+                    "{},{},{},{}",
+                    design.name(),
+                    p.omega_h_rad_s,
+                    p.omega_l_rad_s,
+                    p.q
+                )
+            })
+        });
+        write_csv(out, "design,omega_h_rad_s,omega_l_rad_s,q", rows)?;
     }
     if let Some(sink) = sink {
         let recorded: Vec<RecordedQMap<'_>> = setups
@@ -442,28 +434,20 @@ pub fn vr_curve(a: VrCurveArgs) -> anyhow::Result<ExitCode> {
         }
         println!();
     }
-    if let Some(mut out) = csv.take() {
-        let w = out.writer();
-        let mut write = || -> std::io::Result<()> {
-            writeln!(w, "design,f_high_n,omega_h_rad_s,omega_l_rad_s,q")?;
-            for ((design, _), c) in setups.iter().zip(&curves) {
-                for p in &c.points {
-                    writeln!(
-                        w,
-                        "{},{},{},{},{}",
-                        design.name(),
-                        p.f_high_n,
-                        p.omega_h_rad_s,
-                        p.omega_l_rad_s,
-                        p.q
-                    )?;
-                }
-            }
-            Ok(())
-        };
-        write().map_err(|e| out.error(e))?;
-        let path = out.finish().context("finishing the CSV")?;
-        println!("csv: {}", path.display());
+    if let Some(out) = csv.take() {
+        let rows = setups.iter().zip(&curves).flat_map(|((design, _), c)| {
+            c.points.iter().map(move |p| {
+                format!(
+                    "{},{},{},{},{}",
+                    design.name(),
+                    p.f_high_n,
+                    p.omega_h_rad_s,
+                    p.omega_l_rad_s,
+                    p.q
+                )
+            })
+        });
+        write_csv(out, "design,f_high_n,omega_h_rad_s,omega_l_rad_s,q", rows)?;
     }
     if let Some(sink) = sink {
         let recorded: Vec<RecordedQCurve<'_>> = setups
@@ -487,4 +471,24 @@ pub fn vr_curve(a: VrCurveArgs) -> anyhow::Result<ExitCode> {
         report_saved(written);
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Writes a header and rows to a CSV that appears only when complete.
+fn write_csv(
+    mut out: TextOutput,
+    header: &str,
+    rows: impl Iterator<Item = String>,
+) -> anyhow::Result<()> {
+    let w = out.writer();
+    let write = || -> std::io::Result<()> {
+        writeln!(w, "{header}")?;
+        for row in rows {
+            writeln!(w, "{row}")?;
+        }
+        Ok(())
+    };
+    write().map_err(|e| out.error(e))?;
+    let path = out.finish().context("finishing the CSV")?;
+    println!("csv: {}", path.display());
+    Ok(())
 }

@@ -44,6 +44,21 @@ pub const ELEMENT_NAMES: [&str; 5] = ["mesh1", "mesh2", "bearing1", "bearing2", 
 /// Names of the five displacements, in the order of [`Response::x_m`].
 pub const DISPLACEMENT_NAMES: [&str; 5] = ["x1", "x2", "x4", "x5", "x6"];
 
+impl Response {
+    /// δ1, δ2, x1, x2, x4, x5, x6 (m): the degrees of freedom amplitude summaries report.
+    pub fn summary_values_m(&self) -> [f64; 7] {
+        [
+            self.delta_m[0],
+            self.delta_m[1],
+            self.x_m[0],
+            self.x_m[1],
+            self.x_m[2],
+            self.x_m[3],
+            self.x_m[4],
+        ]
+    }
+}
+
 impl Model {
     /// The rigid-joint state (12) as a full 14-component state (x̄6 = x̄5).
     pub fn widen_rigid(y: &[f64; 12]) -> [f64; 14] {
