@@ -17,6 +17,7 @@
 
 pub mod analysis;
 pub mod csv;
+pub mod demo;
 pub mod design;
 pub mod dynamics;
 pub mod geometry;

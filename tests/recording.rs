@@ -3,8 +3,6 @@
 //! against the simulation that produced them and against the CSV of the same run.
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::fs::File;
-use std::io::BufReader;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -15,9 +13,11 @@ use geardyn::study::Prepared;
 use rerun::dataframe::{QueryEngine, QueryExpression, SparseFillStrategy, TimelineName};
 use rerun::external::arrow::array::{Array, ArrayData, AsArray};
 use rerun::external::arrow::datatypes::{DurationNanosecondType, Float32Type, Float64Type};
-use rerun::external::re_log_encoding::DecoderApp;
-use rerun::log::{Chunk, LogMsg};
+use rerun::log::Chunk;
 use rerun::{ChunkStoreConfig, StoreKind};
+
+mod common;
+use common::rrd::{RawFile, RawStore, has_component};
 
 // ---------------------------------------------------------------- running the CLI
 
@@ -132,97 +132,6 @@ fn series_paths(design: &str) -> Vec<String> {
 }
 
 // ---------------------------------------------------------------- reading a file back, raw
-
-/// One store of a file, with its chunks in file order.
-struct RawStore {
-    kind: StoreKind,
-    application_id: String,
-    chunks: Vec<Chunk>,
-}
-
-/// Everything in one `.rrd` file, decoded message by message (no store compaction).
-struct RawFile {
-    stores: BTreeMap<String, RawStore>,
-    /// Blueprint ids named by blueprint activation commands.
-    activated_blueprints: Vec<String>,
-}
-
-impl RawFile {
-    fn read(path: &Path) -> Self {
-        let file = File::open(path).unwrap_or_else(|e| panic!("open {}: {e}", path.display()));
-        let decoder = DecoderApp::decode_eager(BufReader::new(file))
-            .unwrap_or_else(|e| panic!("{} is not an RRD file: {e}", path.display()));
-        let mut stores: BTreeMap<String, RawStore> = BTreeMap::new();
-        let mut activated_blueprints = Vec::new();
-        for msg in decoder {
-            match msg.expect("a message decodes") {
-                LogMsg::SetStoreInfo(info) => {
-                    let id = &info.info.store_id;
-                    stores.entry(format!("{id:?}")).or_insert_with(|| RawStore {
-                        kind: id.kind(),
-                        application_id: id.application_id().to_string(),
-                        chunks: Vec::new(),
-                    });
-                }
-                LogMsg::ArrowMsg(id, arrow) => {
-                    let store = stores
-                        .get_mut(&format!("{id:?}"))
-                        .expect("data only after its store's info");
-                    store
-                        .chunks
-                        .push(Chunk::from_arrow_msg(&arrow).expect("a chunk decodes"));
-                }
-                LogMsg::BlueprintActivationCommand(cmd) => {
-                    activated_blueprints.push(format!("{:?}", cmd.blueprint_id));
-                }
-            }
-        }
-        Self {
-            stores,
-            activated_blueprints,
-        }
-    }
-
-    fn stores_of(&self, kind: StoreKind) -> Vec<(&String, &RawStore)> {
-        self.stores.iter().filter(|(_, s)| s.kind == kind).collect()
-    }
-
-    /// The single recording store (asserts there is exactly one).
-    fn recording(&self) -> &RawStore {
-        let recs = self.stores_of(StoreKind::Recording);
-        assert_eq!(recs.len(), 1, "expected exactly one recording store");
-        recs[0].1
-    }
-}
-
-impl RawStore {
-    fn entities(&self) -> BTreeSet<String> {
-        self.chunks
-            .iter()
-            .map(|c| c.entity_path().to_string())
-            .collect()
-    }
-
-    fn chunks_of<'a>(&'a self, entity: &'a str) -> impl Iterator<Item = &'a Chunk> + 'a {
-        self.chunks
-            .iter()
-            .filter(move |c| c.entity_path().to_string() == entity)
-    }
-
-    /// Temporal rows logged to `entity` (summed over its chunks).
-    fn temporal_rows(&self, entity: &str) -> usize {
-        self.chunks_of(entity)
-            .filter(|c| !c.is_static())
-            .map(Chunk::num_rows)
-            .sum()
-    }
-}
-
-fn has_component(chunk: &Chunk, prefix: &str) -> bool {
-    chunk
-        .components_identifiers()
-        .any(|c| c.as_str().starts_with(prefix))
-}
 
 /// Number of elements in the single row of a static list column.
 fn static_len(chunk: &Chunk, component: &str) -> usize {

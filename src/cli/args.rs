@@ -21,6 +21,9 @@ pub struct Cli {
 /// The commands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// The teaching demonstration: six chapters (the machine, a mesh cycle, start-up, box and
+    /// base, resonance, ordinary against lightweight) in one recording that plays in order.
+    Demo(super::demo::DemoArgs),
     /// List or show designs (built-in or design files).
     #[command(subcommand)]
     Designs(DesignsCommand),

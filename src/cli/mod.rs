@@ -2,6 +2,7 @@
 
 mod analyses;
 mod args;
+mod demo;
 mod designs;
 mod modes;
 mod resonance;
@@ -32,6 +33,7 @@ pub fn main() -> ExitCode {
         Command::VrMap(a) => resonance::vr_map(a),
         Command::VrCurve(a) => resonance::vr_curve(a),
         Command::Modes(a) => modes::run(a),
+        Command::Demo(a) => demo::run(a),
     };
     match result {
         Ok(code) => code,

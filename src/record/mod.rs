@@ -6,6 +6,7 @@
 
 pub mod analyses;
 mod blueprint;
+pub mod demo;
 mod error;
 mod modes;
 mod notes;

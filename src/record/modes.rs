@@ -25,7 +25,7 @@ const SHAPE_AMPLITUDE_M: f64 = 0.008;
 
 /// A mode shape as vertical displacements and gear rotations, scaled so that the largest
 /// displacement (or pitch-circle arc of a gear) is [`SHAPE_AMPLITUDE_M`].
-fn shape_pose(mode: &Mode, pitch_radius_m: &[f64; 4], joint: Joint, phase: f64) -> Pose {
+pub(crate) fn shape_pose(mode: &Mode, pitch_radius_m: &[f64; 4], joint: Joint, phase: f64) -> Pose {
     let q = &mode.shape;
     let x = |i: usize| q[i];
     let x6 = match joint {
@@ -130,7 +130,8 @@ pub fn write_modes_recording(
         format!("/{design}/machine"),
         &rerun::ViewCoordinates::RIGHT_HAND_Z_UP(),
     )?;
-    log_parts(&rec, design, machine)?;
+    let root = super::scene::machine_root(design);
+    log_parts(&rec, &root, machine, true)?;
     let mut poses = Vec::with_capacity(modes.len() * FRAMES_PER_MODE);
     for mode in modes {
         for f in 0..FRAMES_PER_MODE {
@@ -141,7 +142,7 @@ pub fn write_modes_recording(
     let frames = poses.len() as i64;
     log_poses(
         &rec,
-        design,
+        &root,
         machine,
         || vec![TimeColumn::new_sequence("mode_frame", 0..frames)],
         &poses,

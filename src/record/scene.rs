@@ -6,9 +6,9 @@ use super::{RecordError, RecordedRun};
 use crate::geometry::{Body, Machine};
 use crate::model::Response;
 
-/// Entity path of a body: shafts under the machine, gears under their shaft.
-pub(crate) fn body_path(design: &str, body: Body) -> String {
-    let m = format!("/{design}/machine");
+/// Entity path of a body under the machine root `m` (e.g. `/ordinary/machine`): shafts under
+/// the machine, gears under their shaft.
+pub(crate) fn body_path(m: &str, body: Body) -> String {
     match body {
         Body::Gear1 => format!("{m}/shaft_1/gear_1"),
         Body::Gear2 => format!("{m}/shaft_2/gear_2"),
@@ -42,37 +42,69 @@ pub(super) fn log_coordinates(
     Ok(())
 }
 
-/// Every part's mesh, once, static, coloured by material.
-pub(super) fn log_machine(rec: &RecordingStream, run: &RecordedRun<'_>) -> Result<(), RecordError> {
-    log_parts(rec, run.design.name(), run.machine)
+/// The entity root of a design's machine in single-run recordings.
+pub(crate) fn machine_root(design: &str) -> String {
+    format!("/{design}/machine")
 }
 
-/// Every part of `machine` under `/{design}/machine/...`, once, static.
+/// Every part's mesh, once, static, coloured by material.
+pub(super) fn log_machine(rec: &RecordingStream, run: &RecordedRun<'_>) -> Result<(), RecordError> {
+    log_parts(rec, &machine_root(run.design.name()), run.machine, true)
+}
+
+/// Every part of `machine` under `root/...` (see [`body_path`]), coloured by material: static,
+/// or (for a demo chapter that clears it later) at the stream's current time.
 pub(crate) fn log_parts(
     rec: &RecordingStream,
-    design: &str,
+    root: &str,
     machine: &Machine,
+    is_static: bool,
 ) -> Result<(), RecordError> {
-    let name = design;
     for part in machine.parts() {
-        let [r, g, b] = part.rgb();
-        let mesh = rerun::Mesh3D::new(part.positions())
-            .with_triangle_indices(part.indices().iter().copied())
-            .with_vertex_normals(part.normals().iter().copied())
-            .with_albedo_factor(rerun::Rgba32::from_unmultiplied_rgba(r, g, b, 255));
-        let path = format!("{}/{}", body_path(name, part.body), part.name);
-        let material = rerun::AnyValues::default()
-            .with_component::<rerun::components::Text>("material", [part.material.display_name()]);
-        // Mesh and material in one static chunk.
-        rec.log_static(path, &[&mesh as &dyn rerun::AsComponents, &material])?;
+        log_part(rec, root, part, is_static)?;
     }
     Ok(())
+}
+
+/// One part's mesh and material under `root`.
+pub(crate) fn log_part(
+    rec: &RecordingStream,
+    root: &str,
+    part: &crate::geometry::Part,
+    is_static: bool,
+) -> Result<(), RecordError> {
+    let [r, g, b] = part.rgb();
+    let mesh = rerun::Mesh3D::new(part.positions())
+        .with_triangle_indices(part.indices().iter().copied())
+        .with_vertex_normals(part.normals().iter().copied())
+        .with_albedo_factor(rerun::Rgba32::from_unmultiplied_rgba(r, g, b, 255));
+    let material = rerun::AnyValues::default()
+        .with_component::<rerun::components::Text>("material", [part.material.display_name()]);
+    // Mesh and material in one chunk.
+    let parts = [&mesh as &dyn rerun::AsComponents, &material];
+    let path = part_path(root, part);
+    if is_static {
+        rec.log_static(path, &parts)?;
+    } else {
+        rec.log(path, &parts)?;
+    }
+    Ok(())
+}
+
+/// Entity path of one part under the machine root.
+pub(crate) fn part_path(root: &str, part: &crate::geometry::Part) -> String {
+    format!("{}/{}", body_path(root, part.body), part.name)
 }
 
 /// The displayed rotation of a gear about the +Y axis: meshing gears turn in opposite senses
 /// (gear 1 and gear 4 positive, gears 2 and 3 negative), each by its nominal angle plus its
 /// vibratory angle.
-fn display_angle_rad(gear: usize, t_s: f64, nominal_rad_s: &[f64; 4], r: &Response) -> f64 {
+pub(crate) fn display_angle_rad(
+    gear: usize,
+    t_s: f64,
+    nominal_rad_s: &[f64; 4],
+    r: &Response,
+) -> f64 {
     let angle = nominal_rad_s[gear] * t_s + r.vibratory_angle_rad[gear];
     let sense = if gear == 1 || gear == 2 { -1.0 } else { 1.0 };
     (sense * angle).rem_euclid(std::f64::consts::TAU)
@@ -100,7 +132,7 @@ fn pose_vertical_m(body: Body, p: &Pose) -> f64 {
 /// the time columns (one row per pose).
 pub(crate) fn log_poses(
     rec: &RecordingStream,
-    design: &str,
+    root: &str,
     machine: &Machine,
     times: impl Fn() -> Vec<TimeColumn>,
     poses: &[Pose],
@@ -134,7 +166,7 @@ pub(crate) fn log_poses(
             );
         }
         rec.send_columns(
-            body_path(design, body),
+            body_path(root, body),
             times(),
             transform.columns_of_unit_batches()?,
         )?;
@@ -167,5 +199,12 @@ pub(super) fn log_motion(
             gear_angle_rad: std::array::from_fn(|g| display_angle_rad(g, r.t_s, &nominal, r)),
         })
         .collect();
-    log_poses(rec, run.design.name(), run.machine, times, &poses, magnify)
+    log_poses(
+        rec,
+        &machine_root(run.design.name()),
+        run.machine,
+        times,
+        &poses,
+        magnify,
+    )
 }

@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod rrd;
+
 use geardyn::design::{Design, DesignParams, Joint};
 use geardyn::model::Model;
 

@@ -1,0 +1,122 @@
+//! Chapter 4: the box and base on their foundation, simulated against the analytic response of
+//! a damped one-mass oscillator (MODEL.md 8).
+
+use std::fmt::Write as _;
+
+use rerun::RecordingStream;
+
+use super::{Chapter, log_line, story_column};
+use crate::demo::{BOX_RUN_S, Demo};
+use crate::record::RecordError;
+use crate::record::scene::{Pose, log_parts, log_poses};
+
+/// The magnification that draws the largest box displacement as about 1 cm.
+fn magnification(peak_m: f64) -> f64 {
+    if peak_m <= 0.0 {
+        return 1.0;
+    }
+    let raw = 0.01 / peak_m;
+    let decade = 10f64.powf(raw.log10().floor());
+    let m = raw / decade;
+    let nice = if m >= 5.0 {
+        5.0
+    } else if m >= 2.0 {
+        2.0
+    } else {
+        1.0
+    };
+    nice * decade
+}
+
+pub(super) fn log(
+    rec: &RecordingStream,
+    chapter: &Chapter,
+    demo: &Demo,
+) -> Result<String, RecordError> {
+    let cmp = &demo.box_base;
+    let prepared = &demo.ordinary;
+    let machine = &prepared.machine;
+    let root = format!("{}/ordinary", chapter.scene_root());
+    rec.set_duration_secs(super::STORY_TIMELINE, chapter.start_s);
+    log_parts(rec, &root, machine, false)?;
+    let times: Vec<f64> = cmp.t_s.iter().map(|t| chapter.at(t / BOX_RUN_S)).collect();
+    let peak = cmp.simulated_m.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let magnify = magnification(peak);
+    let nominal = prepared.model().nominal_speed_rad_s();
+    let sense = [1.0, -1.0, -1.0, 1.0];
+    // The rigid joint: box and base move as one; at these low frequencies the shafts follow
+    // the box (the analytic model's assumption), so the whole machine is drawn riding on x5.
+    let poses: Vec<Pose> = cmp
+        .t_s
+        .iter()
+        .zip(&cmp.simulated_m)
+        .map(|(t, x5)| Pose {
+            vertical_m: [*x5; 5],
+            gear_angle_rad: std::array::from_fn(|g| {
+                (sense[g] * nominal[g] * t).rem_euclid(std::f64::consts::TAU)
+            }),
+        })
+        .collect();
+    log_poses(
+        rec,
+        &root,
+        machine,
+        || story_column(times.iter().copied()),
+        &poses,
+        magnify,
+    )?;
+    let plot = chapter.plot_root();
+    log_line(
+        rec,
+        &format!("{plot}/simulated"),
+        ("x5 simulated (RK4, whole model)", [70, 130, 220], false),
+        &times,
+        cmp.simulated_m.iter().map(|x| x * 1e6),
+    )?;
+    log_line(
+        rec,
+        &format!("{plot}/analytic"),
+        ("x5 analytic (one mass on K_n, C_n)", [240, 160, 40], false),
+        &times,
+        cmp.analytic_m.iter().map(|x| x * 1e6),
+    )?;
+
+    let an = &cmp.analytic;
+    let mut md = format!(
+        "{:.1} s of the ordinary design with a **rigid** box-base joint, from rest, in {:.0} s; \
+         box motion drawn ×{magnify:.0}. Box and base then move as one mass m56 = {:.0} kg on \
+         the foundation's stiffness K_n = {:.3e} N/m and damping C_n = {:.0} N s/m, carrying \
+         the weight of the whole machine and the interference forces F_L cos ω_L t + \
+         F_H cos ω_H t. That oscillator has a closed-form solution (the paper's formulas 4-12): \
+         ω_n = {:.0} rad/s, ζ = {:.3}, a transient that decays as e^(−{:.1} t) and a steady \
+         response at each forcing frequency.\n\n\
+         The plot lays the simulated x5 of the full 12-state model over the analytic x(t). \
+         Where the forcing is far below the shaft modes they agree to within the mass the \
+         one-mass model leaves out (the shafts and gears riding on the box); nearer the shaft \
+         modes the shafts no longer simply follow the box. Steady amplitudes over the second \
+         half:\n\n\
+         | force | F (N) | ω (rad/s) | analytic (µm) | simulated (µm) | ratio |\n|---|---|---|---|---|---|\n",
+        BOX_RUN_S,
+        chapter.length_s,
+        an.mass_kg,
+        an.stiffness_n_per_m,
+        an.damping_n_s_per_m,
+        an.omega_n_rad_s(),
+        an.zeta(),
+        an.zeta() * an.omega_n_rad_s(),
+    );
+    for c in &cmp.components {
+        let _ = writeln!(
+            md,
+            "| {} | {:.0} | {:.1} | {:.4} | {:.4} | {:.4} |",
+            c.label,
+            c.force_n,
+            c.omega_rad_s,
+            c.analytic_amplitude_m * 1e6,
+            c.simulated_amplitude_m * 1e6,
+            c.amplitude_ratio()
+        );
+    }
+    md.push_str("\nReproduce with `geardyn box-response --design ordinary`.");
+    Ok(md)
+}

@@ -1,0 +1,109 @@
+//! Chapter 6: the ordinary and the lightweight design run side by side from rest, with their
+//! amplitudes compared.
+
+use std::fmt::Write as _;
+
+use rerun::RecordingStream;
+
+use super::machine::side_by_side_m;
+use super::startup::MAGNIFY;
+use super::{Chapter, f32x3, log_line, story_column};
+use crate::analysis::SUMMARY_DOF_NAMES;
+use crate::demo::{Demo, RUN_S};
+use crate::record::design_color;
+use crate::record::scene::{Pose, display_angle_rad, log_parts, log_poses};
+
+pub(super) fn log(
+    rec: &RecordingStream,
+    chapter: &Chapter,
+    demo: &Demo,
+) -> Result<String, RecordError> {
+    let designs = [&demo.ordinary, &demo.lightweight];
+    let offsets = side_by_side_m([&demo.ordinary.machine, &demo.lightweight.machine], 0.15);
+    for (i, (p, offset)) in designs.iter().zip(offsets).enumerate() {
+        let name = p.design.name();
+        let root = format!("{}/{name}", chapter.scene_root());
+        rec.set_duration_secs(super::STORY_TIMELINE, chapter.start_s);
+        rec.log(
+            root.clone(),
+            &rerun::Transform3D::from_translation(f32x3(offset)),
+        )?;
+        log_parts(rec, &root, &p.machine, false)?;
+        let (lo, hi) = p.machine.bounding_box_m();
+        rec.log(
+            format!("{root}/name"),
+            &rerun::Points3D::new([f32x3([
+                0.5 * (lo[0] + hi[0]),
+                0.5 * (lo[1] + hi[1]),
+                hi[2] + 0.06,
+            ])])
+            .with_labels([name])
+            .with_radii([0.001_f32])
+            .with_show_labels(true),
+        )?;
+        let samples = &demo.runs[i].samples;
+        let times: Vec<f64> = samples.iter().map(|r| chapter.at(r.t_s / RUN_S)).collect();
+        let nominal = p.model().nominal_speed_rad_s();
+        let poses: Vec<Pose> = samples
+            .iter()
+            .map(|r| Pose {
+                vertical_m: r.x_m,
+                gear_angle_rad: std::array::from_fn(|g| display_angle_rad(g, r.t_s, &nominal, r)),
+            })
+            .collect();
+        log_poses(
+            rec,
+            &root,
+            &p.machine,
+            || story_column(times.iter().copied()),
+            &poses,
+            MAGNIFY,
+        )?;
+        log_line(
+            rec,
+            &format!("{}/{name}/x5", chapter.plot_root()),
+            (&format!("{name}: x5 box"), design_color(name, i), false),
+            &times,
+            samples.iter().map(|r| r.x_m[3] * 1e6),
+        )?;
+    }
+
+    let s = [&demo.runs[0].summary, &demo.runs[1].summary];
+    let ratio = |k: usize| s[1].dof[k].peak_to_peak / s[0].dof[k].peak_to_peak;
+    let smaller = (2..7).filter(|k| ratio(*k) < 1.0).count();
+    let verdict = if smaller == 5 {
+        "Every shaft, the box and the base move less in the lightweight design"
+    } else {
+        "The lightweight design moves less in some coordinates and more in others"
+    };
+    let mut md = format!(
+        "Both designs, {:.0} ms from rest in {:.0} s, vertical motion ×{MAGNIFY:.0}; the plot \
+         is the box x5 of each. {verdict} (table). The paper's finding: the composite webs cut \
+         the gears' inertia, and with it the mesh forces that shake the shafts; a composite box \
+         is lighter still, but against the composite-web gears in the cast-iron box \
+         (`composite-gears`) it lets the box move about three times more (MODEL.md 10).\n\n\
+         Peak-to-peak amplitudes over the second half ({:.0}–{:.0} ms):\n\n\
+         | DOF | ordinary (µm) | lightweight (µm) | lightweight / ordinary |\n|---|---|---|---|\n",
+        RUN_S * 1e3,
+        chapter.length_s,
+        s[0].window_start_s * 1e3,
+        RUN_S * 1e3,
+    );
+    for (k, dof) in SUMMARY_DOF_NAMES.iter().enumerate() {
+        let (a, b) = (s[0].dof[k].peak_to_peak, s[1].dof[k].peak_to_peak);
+        let _ = writeln!(
+            md,
+            "| {dof} | {:.4} | {:.4} | {:.3} |",
+            a * 1e6,
+            b * 1e6,
+            b / a
+        );
+    }
+    md.push_str(
+        "\nCompare your own designs the same way: `geardyn compare --designs ordinary,my.toml \
+         --save cmp.rrd`.",
+    );
+    Ok(md)
+}
+
+use crate::record::RecordError;
