@@ -76,7 +76,7 @@ fn the_demo_recording_holds_every_chapter_on_one_story_timeline() {
             "{doc}"
         );
     }
-    // Real numbers in the texts: the stage-1 contact ratio (hand calculation 1.6866), the
+    // Real numbers in the texts: the stage-1 contact ratio (hand calculation 1.6863), the
     // crossed mode, the masses.
     assert!(docs[1].contains("ε = 1.68"), "{}", docs[1]);
     assert!(docs[4].contains("mode 4"), "{}", docs[4]);

@@ -146,12 +146,13 @@ mod tests {
     #[test]
     fn stage_one_contact_ratio_matches_the_hand_calculation() {
         // Z = 17/105, m = 2.5 mm, 20°: approach = sqrt(133.75² - 123.334²) - 131.25 sin 20°
-        // = 6.858 mm, recess = sqrt(23.75² - 19.969²) - 21.25 sin 20° = 5.589 mm,
-        // p_b = 7.380 mm, ε = 1.6866.
+        // = 6.8556 mm, recess = sqrt(23.75² - 19.969²) - 21.25 sin 20° = 5.5899 mm,
+        // p_b = π 2.5 cos 20° = 7.3803 mm, ε = 1.6863.
         let l = LineOfAction::of_stage(&GearTrainDims::default(), 0);
-        assert!((l.approach_m - 6.858e-3).abs() < 2e-6, "{}", l.approach_m);
-        assert!((l.recess_m - 5.589e-3).abs() < 2e-6, "{}", l.recess_m);
-        assert!((l.contact_ratio() - 1.6866).abs() < 5e-4);
+        assert!((l.approach_m - 6.8556e-3).abs() < 2e-7, "{}", l.approach_m);
+        assert!((l.recess_m - 5.5899e-3).abs() < 2e-7, "{}", l.recess_m);
+        assert!((l.base_pitch_m - 7.3803e-3).abs() < 2e-7);
+        assert!((l.contact_ratio() - 1.6863).abs() < 1e-4);
     }
 
     #[test]
