@@ -81,3 +81,34 @@ fn own_recording_writes_a_file() {
     let light = number_after(&out, "lightweight: box x5 peak-to-peak");
     assert!(light < ord, "{out}");
 }
+
+/// The three built-in designs reproduce the paper's ordering (MODEL.md 10): composite-web gears
+/// cut the shaft and box amplitudes to about a third; the composite box then moves about three
+/// times more than with the cast-iron one.
+#[test]
+fn compare_designs_reproduces_the_papers_ratios() {
+    let out = run("compare_designs", &[]);
+    let row = |dof: &str| -> Vec<f64> {
+        let line = out
+            .lines()
+            .find(|l| l.starts_with(dof))
+            .unwrap_or_else(|| panic!("no row {dof} in:\n{out}"));
+        line.split(|c: char| c.is_whitespace() || c == '(' || c == ')')
+            .filter_map(|w| w.parse::<f64>().ok())
+            .collect()
+    };
+    // Each row: ordinary µm, ratio, composite µm, ratio, lightweight µm, ratio.
+    let x2 = row("x2");
+    assert_eq!(x2.len(), 6, "{out}");
+    assert!(
+        (x2[3] - 0.33).abs() < 0.03,
+        "composite / ordinary x2: {}",
+        x2[3]
+    );
+    let x5 = row("x5");
+    let lightweight_over_composite = x5[4] / x5[2];
+    assert!(
+        (lightweight_over_composite - 3.0).abs() < 0.3,
+        "lightweight / composite x5: {lightweight_over_composite}"
+    );
+}
