@@ -179,7 +179,7 @@ fn log_labels(
         let lift = body_lift_m(e);
         chosen.iter().map(move |(p, _)| {
             let rest = machine.world_from_body_at_rest(p.body);
-            let c = part_centre_m(p);
+            let c = label_anchor_m(p);
             let o = part_offset_m(p, hc, l.stage_y_m);
             // Labels sit just above their part's centre, in front of it.
             f32x3([
@@ -210,6 +210,23 @@ fn log_labels(
     Ok(())
 }
 
+/// Where a part's label goes (m, body frame): a rim's top, half-way up a web, else its
+/// centre (rims and webs are rings: their centre is the axle's).
+fn label_anchor_m(part: &Part) -> [f64; 3] {
+    let c = part_centre_m(part);
+    let top = part
+        .positions()
+        .iter()
+        .map(|v| f64::from(v[2]))
+        .fold(f64::MIN, f64::max);
+    let up = match (part.body.gear_index(), part.name.as_str()) {
+        (Some(_), "rim") => 1.0,
+        (Some(_), "web") => 0.55,
+        _ => 0.0,
+    };
+    [c[0], c[1], c[2] + up * (top - c[2])]
+}
+
 /// Masses (kg) of a machine's gears, shafts, box and base, from its parts.
 fn masses_kg(machine: &Machine) -> [f64; 4] {
     let mut m = [0.0; 4];
@@ -232,7 +249,7 @@ pub(super) fn log(
 ) -> Result<String, RecordError> {
     let designs = [&demo.ordinary, &demo.lightweight];
     // Wide apart: the exploded parts spread to about twice the machine's width.
-    let offsets = side_by_side_m([&demo.ordinary.machine, &demo.lightweight.machine], 0.7);
+    let offsets = side_by_side_m([&demo.ordinary.machine, &demo.lightweight.machine], 1.2);
     for (p, offset) in designs.iter().zip(offsets) {
         let root = format!("{}/{}", chapter.scene_root(), p.design.name());
         let w = p.model().nominal_speed_rad_s();

@@ -172,7 +172,8 @@ pub(super) fn log(
          in steady running. Involute teeth touch only on the **line of action**, the common \
          tangent of the two base circles (white). Each contact (dots) travels along the green \
          **path of contact** from where the wheel's tip enters to where the pinion's tip leaves; \
-         the next pair engages one base pitch ({:.2} mm) behind.\n\n\
+         the next pair engages one base pitch ({:.2} mm) behind. (The lumped model takes the \
+         lines of action as vertical, MODEL.md 3; the drawing shows the true 20° line.)\n\n\
          The **contact ratio** is ε = {:.3}: for {:.0} % of the cycle **two pairs** share the \
          load (green dots), for the rest **one pair** carries it alone (orange). Two pairs are \
          stiffer than one: that is the **time-varying mesh stiffness**. The model keeps its \
