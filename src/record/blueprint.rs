@@ -10,6 +10,16 @@ use rerun::blueprint::components::PanelState;
 use super::{Layout, RecordedRun};
 use crate::geometry::Body;
 
+/// A blueprint of `root` with no automatic views and the side panels and time panel collapsed
+/// (the time panel keeps its play controls): the layout as the recording opens.
+pub(crate) fn uncluttered(root: impl Into<ContainerLike>, time: TimePanel) -> Blueprint {
+    Blueprint::new(root)
+        .with_auto_views(false)
+        .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
+        .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+        .with_time_panel(time.with_state(PanelState::Collapsed))
+}
+
 /// Playback speed so that the whole run plays in about 20 s of wall time.
 fn playback_speed(runs: &[RecordedRun<'_>]) -> f64 {
     let duration = runs
@@ -106,14 +116,10 @@ pub(super) fn blueprint(layout: Layout, runs: &[RecordedRun<'_>], magnify: f64) 
                 .into()
         }
     };
-    Blueprint::new(root)
-        .with_auto_views(false)
-        .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
-        .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
-        .with_time_panel(
-            TimePanel::new()
-                .with_state(PanelState::Collapsed)
-                .with_timeline("sim_time")
-                .with_playback_speed(playback_speed(runs)),
-        )
+    uncluttered(
+        root,
+        TimePanel::new()
+            .with_timeline("sim_time")
+            .with_playback_speed(playback_speed(runs)),
+    )
 }

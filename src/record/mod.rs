@@ -129,7 +129,11 @@ pub fn auto_magnification(runs: &[RecordedRun<'_>]) -> f64 {
     if peak <= 0.0 || length <= 0.0 {
         return 1.0;
     }
-    let raw = 0.015 * length / peak;
+    round_down_nicely(0.015 * length / peak).max(1.0)
+}
+
+/// `raw` rounded down to 1, 2 or 5 times a power of ten: a magnification people can read.
+pub(crate) fn round_down_nicely(raw: f64) -> f64 {
     let decade = 10f64.powf(raw.log10().floor());
     let mant = raw / decade;
     let nice = if mant >= 5.0 {
@@ -139,7 +143,7 @@ pub fn auto_magnification(runs: &[RecordedRun<'_>]) -> f64 {
     } else {
         1.0
     };
-    (nice * decade).max(1.0)
+    nice * decade
 }
 
 /// Writes a recording of `runs` to `sink`; returns the file written, if any.

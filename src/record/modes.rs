@@ -5,10 +5,9 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use rerun::TimeColumn;
-use rerun::blueprint::components::{LoopMode, PanelState};
+use rerun::blueprint::components::LoopMode;
 use rerun::blueprint::{
-    Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial3DView,
-    TextDocumentView, TimePanel, Vertical,
+    ContainerLike, Horizontal, Spatial3DView, TextDocumentView, TimePanel, Vertical,
 };
 
 use super::scene::{Pose, log_parts, log_poses};
@@ -91,7 +90,7 @@ pub fn write_modes_recording(
             ),
         )
         .into();
-    let bp = Blueprint::new(
+    let bp = super::blueprint::uncluttered(
         Horizontal::new([
             view,
             Vertical::new([
@@ -106,13 +105,7 @@ pub fn write_modes_recording(
             .into(),
         ])
         .with_column_shares([2.0, 1.0]),
-    )
-    .with_auto_views(false)
-    .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
-    .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
-    .with_time_panel(
         TimePanel::new()
-            .with_state(PanelState::Collapsed)
             .with_timeline("mode_frame")
             .with_fps(24.0)
             .with_loop_mode(LoopMode::All),

@@ -118,6 +118,17 @@ pub(crate) struct Pose {
     pub gear_angle_rad: [f64; 4],
 }
 
+impl Pose {
+    /// The pose of a simulated instant: its displacements, and every gear at its nominal angle
+    /// plus its vibratory one (`nominal_rad_s` from [`crate::model::Model::nominal_speed_rad_s`]).
+    pub fn of_response(r: &Response, nominal_rad_s: &[f64; 4]) -> Self {
+        Self {
+            vertical_m: r.x_m,
+            gear_angle_rad: std::array::from_fn(|g| display_angle_rad(g, r.t_s, nominal_rad_s, r)),
+        }
+    }
+}
+
 fn pose_vertical_m(body: Body, p: &Pose) -> f64 {
     match body {
         Body::Shaft1 | Body::Gear1 => p.vertical_m[0],
@@ -194,10 +205,7 @@ pub(super) fn log_motion(
     let nominal = run.model.nominal_speed_rad_s();
     let poses: Vec<Pose> = frames
         .iter()
-        .map(|r| Pose {
-            vertical_m: r.x_m,
-            gear_angle_rad: std::array::from_fn(|g| display_angle_rad(g, r.t_s, &nominal, r)),
-        })
+        .map(|r| Pose::of_response(r, &nominal))
         .collect();
     log_poses(
         rec,

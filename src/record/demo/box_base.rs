@@ -5,27 +5,18 @@ use std::fmt::Write as _;
 
 use rerun::RecordingStream;
 
-use super::{Chapter, log_line, story_column};
+use super::{Chapter, log_line};
 use crate::demo::{BOX_RUN_S, Demo};
 use crate::record::RecordError;
-use crate::record::scene::{Pose, log_parts, log_poses};
+use crate::record::scene::Pose;
 
 /// The magnification that draws the largest box displacement as about 1 cm.
 fn magnification(peak_m: f64) -> f64 {
-    if peak_m <= 0.0 {
-        return 1.0;
-    }
-    let raw = 0.01 / peak_m;
-    let decade = 10f64.powf(raw.log10().floor());
-    let m = raw / decade;
-    let nice = if m >= 5.0 {
-        5.0
-    } else if m >= 2.0 {
-        2.0
+    if peak_m > 0.0 {
+        crate::record::round_down_nicely(0.01 / peak_m)
     } else {
         1.0
-    };
-    nice * decade
+    }
 }
 
 pub(super) fn log(
@@ -37,8 +28,7 @@ pub(super) fn log(
     let prepared = &demo.ordinary;
     let machine = &prepared.machine;
     let root = format!("{}/ordinary", chapter.scene_root());
-    rec.set_duration_secs(super::STORY_TIMELINE, chapter.start_s);
-    log_parts(rec, &root, machine, false)?;
+    super::show_machine(rec, chapter, &root, machine)?;
     let times: Vec<f64> = cmp.t_s.iter().map(|t| chapter.at(t / BOX_RUN_S)).collect();
     let peak = cmp.simulated_m.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
     let magnify = magnification(peak);
@@ -57,14 +47,7 @@ pub(super) fn log(
             }),
         })
         .collect();
-    log_poses(
-        rec,
-        &root,
-        machine,
-        || story_column(times.iter().copied()),
-        &poses,
-        magnify,
-    )?;
+    super::move_machine(rec, &root, machine, &times, &poses, magnify)?;
     let plot = chapter.plot_root();
     log_line(
         rec,

@@ -5,13 +5,13 @@ use std::fmt::Write as _;
 
 use rerun::RecordingStream;
 
-use super::machine::side_by_side_m;
+use super::machine::{place, side_by_side_m};
 use super::startup::MAGNIFY;
-use super::{Chapter, f32x3, log_line, story_column};
+use super::{Chapter, log_line};
 use crate::analysis::SUMMARY_DOF_NAMES;
 use crate::demo::{Demo, RUN_S};
 use crate::record::design_color;
-use crate::record::scene::{Pose, display_angle_rad, log_parts, log_poses};
+use crate::record::scene::Pose;
 
 pub(super) fn log(
     rec: &RecordingStream,
@@ -23,42 +23,15 @@ pub(super) fn log(
     for (i, (p, offset)) in designs.iter().zip(offsets).enumerate() {
         let name = p.design.name();
         let root = format!("{}/{name}", chapter.scene_root());
-        rec.set_duration_secs(super::STORY_TIMELINE, chapter.start_s);
-        rec.log(
-            root.clone(),
-            &rerun::Transform3D::from_translation(f32x3(offset)),
-        )?;
-        log_parts(rec, &root, &p.machine, false)?;
-        let (lo, hi) = p.machine.bounding_box_m();
-        rec.log(
-            format!("{root}/name"),
-            &rerun::Points3D::new([f32x3([
-                0.5 * (lo[0] + hi[0]),
-                0.5 * (lo[1] + hi[1]),
-                hi[2] + 0.06,
-            ])])
-            .with_labels([name])
-            .with_radii([0.001_f32])
-            .with_show_labels(true),
-        )?;
+        place(rec, chapter, &root, name, &p.machine, offset, 0.06)?;
         let samples = &demo.runs[i].samples;
         let times: Vec<f64> = samples.iter().map(|r| chapter.at(r.t_s / RUN_S)).collect();
         let nominal = p.model().nominal_speed_rad_s();
         let poses: Vec<Pose> = samples
             .iter()
-            .map(|r| Pose {
-                vertical_m: r.x_m,
-                gear_angle_rad: std::array::from_fn(|g| display_angle_rad(g, r.t_s, &nominal, r)),
-            })
+            .map(|r| Pose::of_response(r, &nominal))
             .collect();
-        log_poses(
-            rec,
-            &root,
-            &p.machine,
-            || story_column(times.iter().copied()),
-            &poses,
-            MAGNIFY,
-        )?;
+        super::move_machine(rec, &root, &p.machine, &times, &poses, MAGNIFY)?;
         log_line(
             rec,
             &format!("{}/{name}/x5", chapter.plot_root()),

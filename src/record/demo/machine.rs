@@ -9,7 +9,7 @@ use super::{Chapter, f32x3, part_centre_m, story_column};
 use crate::demo::Demo;
 use crate::geometry::{Body, Machine, Material, Part};
 use crate::record::RecordError;
-use crate::record::scene::{Pose, log_parts, log_poses, part_path};
+use crate::record::scene::{Pose, part_path};
 
 /// Frames per story second of the explosion.
 const FPS: f64 = 10.0;
@@ -30,6 +30,38 @@ pub(super) fn side_by_side_m(machines: [&Machine; 2], gap: f64) -> [[f64; 3]; 2]
         [-0.5 * gap - hi0[0], -0.5 * (lo0[1] + hi0[1]), 0.0],
         [0.5 * gap - lo1[0], -0.5 * (lo1[1] + hi1[1]), 0.0],
     ]
+}
+
+/// Shows a design's machine under `root`, placed at `root_from_machine_m`, with its name
+/// `label_height_m` above it.
+pub(super) fn place(
+    rec: &RecordingStream,
+    chapter: &Chapter,
+    root: &str,
+    name: &str,
+    machine: &Machine,
+    root_from_machine_m: [f64; 3],
+    label_height_m: f64,
+) -> Result<(), RecordError> {
+    rec.set_duration_secs(super::STORY_TIMELINE, chapter.start_s);
+    rec.log(
+        root,
+        &rerun::Transform3D::from_translation(f32x3(root_from_machine_m)),
+    )?;
+    super::show_machine(rec, chapter, root, machine)?;
+    let (lo, hi) = machine.bounding_box_m();
+    rec.log(
+        format!("{root}/name"),
+        &rerun::Points3D::new([f32x3([
+            0.5 * (lo[0] + hi[0]),
+            0.5 * (lo[1] + hi[1]),
+            hi[2] + label_height_m,
+        ])])
+        .with_labels([name])
+        .with_radii([0.001_f32])
+        .with_show_labels(true),
+    )?;
+    Ok(())
 }
 
 /// The exploded offset (m) of a part in its body's frame: housing parts move out from the
@@ -83,17 +115,12 @@ fn lift_of(body: Body, lift: &[f64; 5]) -> f64 {
 fn log_machine(
     rec: &RecordingStream,
     chapter: &Chapter,
-    root: &str,
+    (root, name): (&str, &str),
     machine: &Machine,
     root_from_machine_m: [f64; 3],
     ratio: [f64; 4],
 ) -> Result<(), RecordError> {
-    rec.set_duration_secs(super::STORY_TIMELINE, chapter.start_s);
-    rec.log(
-        root,
-        &rerun::Transform3D::from_translation(f32x3(root_from_machine_m)),
-    )?;
-    log_parts(rec, root, machine, false)?;
+    place(rec, chapter, root, name, machine, root_from_machine_m, 0.2)?;
     let frames = (chapter.length_s * FPS) as usize + 1;
     let fractions: Vec<f64> = (0..frames)
         .map(|i| i as f64 / (frames - 1) as f64)
@@ -112,14 +139,7 @@ fn log_machine(
             }
         })
         .collect();
-    log_poses(
-        rec,
-        root,
-        machine,
-        || story_column(times.iter().copied()),
-        &poses,
-        1.0,
-    )?;
+    super::move_machine(rec, root, machine, &times, &poses, 1.0)?;
     let hc = housing_centre_m(machine);
     for part in machine.parts() {
         let offset = part_offset_m(part, hc, l.stage_y_m);
@@ -254,19 +274,13 @@ pub(super) fn log(
         let root = format!("{}/{}", chapter.scene_root(), p.design.name());
         let w = p.model().nominal_speed_rad_s();
         let ratio = w.map(|x| x / w[0]);
-        log_machine(rec, chapter, &root, &p.machine, offset, ratio)?;
-        rec.set_duration_secs(super::STORY_TIMELINE, chapter.start_s);
-        let (lo, hi) = p.machine.bounding_box_m();
-        rec.log(
-            format!("{root}/name"),
-            &rerun::Points3D::new([f32x3([
-                0.5 * (lo[0] + hi[0]),
-                0.5 * (lo[1] + hi[1]),
-                hi[2] + 0.2,
-            ])])
-            .with_labels([p.design.name()])
-            .with_radii([0.001_f32])
-            .with_show_labels(true),
+        log_machine(
+            rec,
+            chapter,
+            (&root, p.design.name()),
+            &p.machine,
+            offset,
+            ratio,
         )?;
     }
     let m = designs.map(|p| masses_kg(&p.machine));

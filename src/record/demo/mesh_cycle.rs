@@ -8,7 +8,7 @@ use super::{Chapter, f32x3, log_line, story_column};
 use crate::demo::Demo;
 use crate::geometry::Body;
 use crate::record::RecordError;
-use crate::record::scene::{Pose, display_angle_rad, log_part, log_poses};
+use crate::record::scene::{Pose, display_angle_rad, log_part};
 use crate::study::gear_train_dims;
 
 pub(super) fn log(
@@ -53,14 +53,7 @@ pub(super) fn log(
             }
         })
         .collect();
-    log_poses(
-        rec,
-        &root,
-        machine,
-        || story_column(times.iter().copied()),
-        &poses,
-        1.0,
-    )?;
+    super::move_machine(rec, &root, machine, &times, &poses, 1.0)?;
 
     // The line of action in front of the gears' faces (the camera looks from -Y).
     let dims = gear_train_dims(&prepared.design);

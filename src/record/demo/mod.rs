@@ -17,10 +17,10 @@ mod startup;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use rerun::blueprint::components::{PanelState, PlayState};
+use rerun::blueprint::components::PlayState;
 use rerun::blueprint::{
-    Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial3DView,
-    TextDocumentView, TimePanel, TimeSeriesView, Vertical,
+    Blueprint, ContainerLike, Horizontal, Spatial3DView, TextDocumentView, TimePanel,
+    TimeSeriesView, Vertical,
 };
 use rerun::{RecordingStream, TimeColumn};
 
@@ -169,7 +169,7 @@ fn blueprint(machines: &[(&str, &Machine)]) -> Blueprint {
         .into_iter()
         .map(|(title, contents)| TimeSeriesView::new(title).with_contents(contents).into())
         .collect();
-    Blueprint::new(
+    super::blueprint::uncluttered(
         Horizontal::new([
             Vertical::new([
                 scene,
@@ -182,13 +182,7 @@ fn blueprint(machines: &[(&str, &Machine)]) -> Blueprint {
             Vertical::new(plots).into(),
         ])
         .with_column_shares([1.5, 1.0]),
-    )
-    .with_auto_views(false)
-    .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
-    .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
-    .with_time_panel(
         TimePanel::new()
-            .with_state(PanelState::Collapsed)
             .with_timeline(STORY_TIMELINE)
             .with_playback_speed(1.0)
             .with_play_state(PlayState::Playing),
@@ -279,6 +273,37 @@ pub(crate) fn log_line(
         rerun::Scalars::new(values).columns_of_unit_batches()?,
     )?;
     Ok(())
+}
+
+/// Logs every part of `machine` under `root` at the chapter's start: not static, because the
+/// chapter's end clears it (static data cannot be cleared per chapter).
+pub(crate) fn show_machine(
+    rec: &RecordingStream,
+    chapter: &Chapter,
+    root: &str,
+    machine: &Machine,
+) -> Result<(), RecordError> {
+    rec.set_duration_secs(STORY_TIMELINE, chapter.start_s);
+    super::scene::log_parts(rec, root, machine, false)
+}
+
+/// Moves every body of the machine under `root` through `poses` at story `times`.
+pub(crate) fn move_machine(
+    rec: &RecordingStream,
+    root: &str,
+    machine: &Machine,
+    times: &[f64],
+    poses: &[super::scene::Pose],
+    magnify: f64,
+) -> Result<(), RecordError> {
+    super::scene::log_poses(
+        rec,
+        root,
+        machine,
+        || story_column(times.iter().copied()),
+        poses,
+        magnify,
+    )
 }
 
 /// The vertex mean of a part (m, in its body's frame): where its label goes.

@@ -9,7 +9,6 @@ use crate::demo::{Demo, SWEEP_DOF, SWEEP_STEADY_PERIODS, SWEEP_TRANSIENT_PERIODS
 use crate::design::Joint;
 use crate::record::RecordError;
 use crate::record::modes::shape_pose;
-use crate::record::scene::{log_parts, log_poses};
 
 /// Frames per story second of the animated mode.
 const FPS: f64 = 24.0;
@@ -27,8 +26,7 @@ pub(super) fn log(
     let machine = &prepared.machine;
     let model = prepared.model();
     let root = format!("{}/ordinary", chapter.scene_root());
-    rec.set_duration_secs(super::STORY_TIMELINE, chapter.start_s);
-    log_parts(rec, &root, machine, false)?;
+    super::show_machine(rec, chapter, &root, machine)?;
 
     let n = points.len().max(1);
     let amplitude = |p: &SweepPoint| p.mesh_harmonic_m[0];
@@ -68,14 +66,7 @@ pub(super) fn log(
             pose
         })
         .collect();
-    log_poses(
-        rec,
-        &root,
-        machine,
-        || story_column(times.iter().copied()),
-        &poses,
-        1.0,
-    )?;
+    super::move_machine(rec, &root, machine, &times, &poses, 1.0)?;
 
     // The current speed, above the machine.
     let (lo, hi) = machine.bounding_box_m();

@@ -8,7 +8,7 @@ use crate::demo::{Demo, STARTUP_S};
 use crate::geometry::Body;
 use crate::model::{Contact, Response};
 use crate::record::RecordError;
-use crate::record::scene::{Pose, display_angle_rad, log_parts, log_poses, part_path};
+use crate::record::scene::{Pose, part_path};
 
 /// Vertical displacements are drawn this many times larger (they are microns).
 pub(super) const MAGNIFY: f64 = 200.0;
@@ -72,24 +72,13 @@ pub(super) fn log(
         .map(|r| chapter.at(r.t_s / STARTUP_S))
         .collect();
     let root = format!("{}/ordinary", chapter.scene_root());
-    rec.set_duration_secs(super::STORY_TIMELINE, chapter.start_s);
-    log_parts(rec, &root, machine, false)?;
+    super::show_machine(rec, chapter, &root, machine)?;
     let nominal = prepared.model().nominal_speed_rad_s();
     let poses: Vec<Pose> = samples
         .iter()
-        .map(|r| Pose {
-            vertical_m: r.x_m,
-            gear_angle_rad: std::array::from_fn(|g| display_angle_rad(g, r.t_s, &nominal, r)),
-        })
+        .map(|r| Pose::of_response(r, &nominal))
         .collect();
-    log_poses(
-        rec,
-        &root,
-        machine,
-        || story_column(times.iter().copied()),
-        &poses,
-        MAGNIFY,
-    )?;
+    super::move_machine(rec, &root, machine, &times, &poses, MAGNIFY)?;
     super::closeup::log(
         rec,
         chapter,
