@@ -54,7 +54,11 @@ pub(super) fn log(
          is the box x5 of each. {verdict} (table). The paper's finding: the composite webs cut \
          the gears' inertia, and with it the mesh forces that shake the shafts; a composite box \
          is lighter still, but against the composite-web gears in the cast-iron box \
-         (`composite-gears`) it lets the box move about three times more (MODEL.md 10).\n\n\
+         (`composite-gears`) it lets the box move about three times more (MODEL.md 10). \
+         The start matters: from rest, the heavy ordinary box still rings on its foundation \
+         after the start-up in this window; from the static equilibrium (`--init static`, or \
+         `cargo run --release --example compare_designs`) the two boxes move about alike and \
+         the composite base about three times more.\n\n\
          Peak-to-peak amplitudes over the second half ({:.0}–{:.0} ms):\n\n\
          | DOF | ordinary (µm) | lightweight (µm) | lightweight / ordinary |\n|---|---|---|---|\n",
         RUN_S * 1e3,
