@@ -33,6 +33,21 @@ pub const DIVERGENCE_LIMIT: f64 = 1.0e8;
 /// Checks a state for divergence after a step that ended at τ.
 #[inline]
 pub(crate) fn check_finite<const N: usize>(tau: f64, y: &[f64; N]) -> Result<(), Stop> {
+    // The common case, a bounded state, in a few packed compares: `<` is false for NaN and
+    // ±∞, so this accepts exactly the states the search below accepts. It runs after every
+    // RK4 step, where the search (kept for the report) cost ~190 instructions out of line.
+    if y.iter()
+        .fold(true, |ok, v| ok & (v.abs() < DIVERGENCE_LIMIT))
+    {
+        return Ok(());
+    }
+    diverged(tau, y)
+}
+
+/// The report of a state that failed [`check_finite`]: its largest (or first NaN) component.
+#[cold]
+#[inline(never)]
+fn diverged<const N: usize>(tau: f64, y: &[f64; N]) -> Result<(), Stop> {
     let mut max_abs = 0.0_f64;
     let mut worst = 0;
     for (i, v) in y.iter().enumerate() {
