@@ -9,6 +9,7 @@ mod element;
 mod excitation;
 mod initial;
 mod output;
+mod pair;
 mod physical_form;
 mod reduced;
 

@@ -5,23 +5,164 @@
 
 use super::element::dead_zone;
 use super::excitation::{Excitation, PhasorSweep, Stage};
+use super::pair::F2;
 use super::{Dimensionless, Physical};
 use crate::solver::{MAX_SWITCHES, OdeSystem};
 
 /// The reduced model with the flexible box-base joint (14 states).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReducedFlexible {
-    /// The coefficients.
-    pub d: Dimensionless,
+    d: Dimensionless,
     exc: Excitation,
+    pairs: Pairs,
 }
 
 /// The reduced model with the rigid box-base joint (12 states).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReducedRigid {
-    /// The coefficients.
-    pub d: Dimensionless,
+    d: Dimensionless,
     exc: Excitation,
+    pairs: Pairs,
+}
+
+/// The coefficients of [`Dimensionless`] as the pairs the fused RK4 step uses, built once (the
+/// model's coefficients are fixed at construction, like its excitation). Lane 0 belongs to
+/// the first of each pair of equations, lane 1 to the second.
+#[derive(Debug, Clone, PartialEq)]
+struct Pairs {
+    /// -β and β of mesh 1 and 2.
+    neg_beta_mesh: F2,
+    beta_mesh: F2,
+    /// Damping of mesh 1 and 2: 2ζ1, d2.
+    damp_mesh: F2,
+    /// -β and β of bearings 1 and 2.
+    neg_beta_b: F2,
+    beta_b: F2,
+    /// Damping of bearings 1 and 2.
+    damp_b: F2,
+    /// μ1, μ2.
+    mu12: F2,
+    /// Ḡ in both lanes.
+    g: F2,
+    /// λ_c in both lanes.
+    lambda_c: F2,
+    /// (1, λ2): 1 × f_m1 is f_m1 exactly.
+    one_lambda2: F2,
+    /// λ1 f_T1 and λ4 f_T4 (the same products the plain right-hand side forms).
+    load1: f64,
+    load4: f64,
+}
+
+impl Pairs {
+    fn new(d: &Dimensionless) -> Self {
+        Self {
+            neg_beta_mesh: F2::new(-d.beta_mesh[0], -d.beta_mesh[1]),
+            beta_mesh: F2(d.beta_mesh),
+            damp_mesh: F2::new(d.two_zeta1, d.d2),
+            neg_beta_b: F2::new(-d.beta_b[0], -d.beta_b[1]),
+            beta_b: F2::new(d.beta_b[0], d.beta_b[1]),
+            damp_b: F2::new(d.d_b[0], d.d_b[1]),
+            mu12: F2::new(d.mu1, d.mu2),
+            g: F2::splat(d.g_bar),
+            lambda_c: F2::splat(d.lambda_c),
+            one_lambda2: F2::new(1.0, d.lambda2),
+            load1: d.lambda1 * d.f_t1,
+            load4: d.lambda4 * d.f_t4,
+        }
+    }
+}
+
+/// Positions and velocities as pairs: `p` = (δ̄1, δ̄2), (x̄1, x̄2), (x̄4, x̄5) and `v` their
+/// derivatives; the flexible joint's x̄6, x̄6' are the scalars `x6`, `u6` (0 when rigid).
+#[derive(Clone, Copy)]
+struct PairState {
+    p: [F2; 3],
+    v: [F2; 3],
+    x6: f64,
+    u6: f64,
+}
+
+/// The accelerations of a [`PairState`]: (δ̄1'', δ̄2''), (x̄1'', x̄2''), (x̄4'', x̄5''), x̄6''.
+#[derive(Clone, Copy)]
+struct PairAccel {
+    a: [F2; 3],
+    a6: f64,
+}
+
+/// The gear part of the right-hand side in pairs: the same operations, in the same order, as
+/// [`common`] and [`mesh_accels`] (so the same bits), with the box's acceleration left to the
+/// joint (`box_accel`, given f_b1 + f_b2 + f_b4 summed in that order, returns x̄5'' and x̄6'').
+#[inline(always)]
+fn pair_accel(
+    c: &Pairs,
+    d: &Dimensionless,
+    s: &Stage,
+    y: &PairState,
+    box_accel: impl Fn(f64) -> (f64, f64),
+) -> PairAccel {
+    let [pm, pb, p45] = y.p;
+    let [vm, vb, v45] = y.v;
+    let x5 = F2::splat(p45.hi());
+    let u5 = F2::splat(v45.hi());
+    let f_m = F2(s.k_mesh) * pm.dead_zone(c.neg_beta_mesh, c.beta_mesh) + c.damp_mesh * vm;
+    let f_b = F2::new(s.k_bearing[0], s.k_bearing[1]) * (pb - x5).dead_zone(c.neg_beta_b, c.beta_b)
+        + c.damp_b * (vb - u5);
+    let f_b4 = s.k_bearing[2] * dead_zone(p45.lo() - x5.lo(), d.beta_b[2])
+        + d.d_b[2] * (v45.lo() - u5.lo());
+    // (-f_m1 - f_b1, f_m1 - f_m2 - f_b2): x - (+0) is x exactly, signed zeros included.
+    let t = F2::new(-f_m.lo(), f_m.lo()) - F2::new(0.0, f_m.hi());
+    let a12 = c.mu12 * (t - f_b) - c.g;
+    let a4 = d.mu4 * (f_m.hi() - f_b4) - d.g_bar;
+    let (a5, a6) = box_accel(f_b.lo() + f_b.hi() + f_b4);
+    // δ̄1'' = λ1 f_T1 - f_m1 + λc f_m2 + a1 - a2 + te1,
+    // δ̄2'' = λc f_m1 - λ2 f_m2 + λ4 f_T4 + a2 - a4 + te2, term by term in both lanes.
+    let lc = c.lambda_c * f_m;
+    let dd = F2::new(c.load1, lc.lo()) - c.one_lambda2 * f_m + F2::new(lc.hi(), c.load4) + a12
+        - F2::new(a12.hi(), a4)
+        + F2(s.te_accel);
+    PairAccel {
+        a: [dd, a12, F2::new(a4, a5)],
+        a6,
+    }
+}
+
+/// The classical RK4 step (as [`crate::solver::rk4_classical_step`], operation for operation)
+/// over a right-hand side in pairs; the position derivatives are the velocities.
+#[inline(always)]
+fn pair_rk4_step(
+    stages: &[Stage; 3],
+    h: f64,
+    y: &PairState,
+    accel: impl Fn(&Stage, &PairState) -> PairAccel,
+) -> PairState {
+    let h2 = 0.5 * h;
+    let hh = F2::splat(h2);
+    let stage = |k: &PairState, ka: &PairAccel, hk: F2, hks: f64| PairState {
+        p: std::array::from_fn(|i| y.p[i] + hk * k.v[i]),
+        v: std::array::from_fn(|i| y.v[i] + hk * ka.a[i]),
+        x6: y.x6 + hks * k.u6,
+        u6: y.u6 + hks * ka.a6,
+    };
+    let k1 = accel(&stages[0], y);
+    let y2 = stage(y, &k1, hh, h2);
+    let k2 = accel(&stages[1], &y2);
+    let y3 = stage(&y2, &k2, hh, h2);
+    let k3 = accel(&stages[1], &y3);
+    let y4 = stage(&y3, &k3, F2::splat(h), h);
+    let two = F2::splat(2.0);
+    let acc_p: [F2; 3] = std::array::from_fn(|i| y.v[i] + two * (y2.v[i] + y3.v[i]));
+    let acc_v: [F2; 3] = std::array::from_fn(|i| k1.a[i] + two * (k2.a[i] + k3.a[i]));
+    let acc_x6 = y.u6 + 2.0 * (y2.u6 + y3.u6);
+    let acc_u6 = k1.a6 + 2.0 * (k2.a6 + k3.a6);
+    let k4 = accel(&stages[2], &y4);
+    let h6 = h / 6.0;
+    let h6p = F2::splat(h6);
+    PairState {
+        p: std::array::from_fn(|i| y.p[i] + h6p * (acc_p[i] + y4.v[i])),
+        v: std::array::from_fn(|i| y.v[i] + h6p * (acc_v[i] + k4.a[i])),
+        x6: y.x6 + h6 * (acc_x6 + y4.u6),
+        u6: y.u6 + h6 * (acc_u6 + k4.a6),
+    }
 }
 
 /// Forces of the gap elements and the shaft accelerations shared by both joints.
@@ -86,22 +227,34 @@ fn gap_switches(d: &Dimensionless, q: [f64; 6], out: &mut [f64; MAX_SWITCHES]) -
 }
 
 impl ReducedFlexible {
+    /// The coefficients.
+    pub fn d(&self) -> &Dimensionless {
+        &self.d
+    }
+
     /// The flexible-joint reduced model of a physical model.
     pub fn new(p: &Physical) -> Self {
         let d = Dimensionless::new(p);
         Self {
             exc: Excitation::new(&d),
+            pairs: Pairs::new(&d),
             d,
         }
     }
 }
 
 impl ReducedRigid {
+    /// The coefficients.
+    pub fn d(&self) -> &Dimensionless {
+        &self.d
+    }
+
     /// The rigid-joint reduced model of a physical model.
     pub fn new(p: &Physical) -> Self {
         let d = Dimensionless::new(p);
         Self {
             exc: Excitation::new(&d),
+            pairs: Pairs::new(&d),
             d,
         }
     }
@@ -135,6 +288,70 @@ impl OdeSystem<14> for ReducedFlexible {
         ]
     }
 
+    /// The step in pairs ([`pair_rk4_step`]): the same arithmetic as the classical step over
+    /// [`OdeSystem::rhs`], bit for bit, in about half the instructions.
+    #[inline(always)]
+    fn rk4_step(&self, stages: &[Stage; 3], h: f64, y: &mut [f64; 14]) {
+        let (c, d) = (&self.pairs, &self.d);
+        let state = PairState {
+            p: [
+                F2::new(y[0], y[1]),
+                F2::new(y[2], y[3]),
+                F2::new(y[4], y[5]),
+            ],
+            v: [
+                F2::new(y[7], y[8]),
+                F2::new(y[9], y[10]),
+                F2::new(y[11], y[12]),
+            ],
+            x6: y[6],
+            u6: y[13],
+        };
+        // Inlined so that the four stages are one straight-line block (called, each stage's
+        // pairs went through memory).
+        let next = pair_rk4_step(
+            stages,
+            h,
+            &state,
+            #[inline(always)]
+            |s, q| {
+                let (x5, u5) = (q.p[2].hi(), q.v[2].hi());
+                pair_accel(
+                    c,
+                    d,
+                    s,
+                    q,
+                    #[inline(always)]
+                    |f_b_sum| {
+                        let f56 = d.kappa56 * (x5 - q.x6) + d.d56 * (u5 - q.u6);
+                        let f_n = d.kappa_n * q.x6 + d.d_n * q.u6;
+                        let a5 = d.mu5 * (f_b_sum - f56 + s.f_interference) - d.g_bar;
+                        let a6 = d.mu6 * (f56 - f_n) - d.g_bar;
+                        (a5, a6)
+                    },
+                )
+            },
+        );
+        let [p0, p1, p2] = next.p;
+        let [v0, v1, v2] = next.v;
+        *y = [
+            p0.lo(),
+            p0.hi(),
+            p1.lo(),
+            p1.hi(),
+            p2.lo(),
+            p2.hi(),
+            next.x6,
+            v0.lo(),
+            v0.hi(),
+            v1.lo(),
+            v1.hi(),
+            v2.lo(),
+            v2.hi(),
+            next.u6,
+        ];
+    }
+
     fn switches(&self, y: &[f64; 14], out: &mut [f64; MAX_SWITCHES]) -> usize {
         gap_switches(&self.d, [y[0], y[1], y[2], y[3], y[4], y[5]], out)
     }
@@ -164,6 +381,66 @@ impl OdeSystem<12> for ReducedRigid {
         [
             y[6], y[7], y[8], y[9], y[10], y[11], dd1, dd2, c.a1, c.a2, c.a4, a5,
         ]
+    }
+
+    /// The step in pairs ([`pair_rk4_step`]), bit for bit the classical step over
+    /// [`OdeSystem::rhs`]; x̄6 ≡ x̄5 is not a state, so the scalar lanes stay 0 (and unused).
+    #[inline(always)]
+    fn rk4_step(&self, stages: &[Stage; 3], h: f64, y: &mut [f64; 12]) {
+        let (c, d) = (&self.pairs, &self.d);
+        let state = PairState {
+            p: [
+                F2::new(y[0], y[1]),
+                F2::new(y[2], y[3]),
+                F2::new(y[4], y[5]),
+            ],
+            v: [
+                F2::new(y[6], y[7]),
+                F2::new(y[8], y[9]),
+                F2::new(y[10], y[11]),
+            ],
+            x6: 0.0,
+            u6: 0.0,
+        };
+        // Inlined so that the four stages are one straight-line block (called, each stage's
+        // pairs went through memory).
+        let next = pair_rk4_step(
+            stages,
+            h,
+            &state,
+            #[inline(always)]
+            |s, q| {
+                let (x5, u5) = (q.p[2].hi(), q.v[2].hi());
+                pair_accel(
+                    c,
+                    d,
+                    s,
+                    q,
+                    #[inline(always)]
+                    |f_b_sum| {
+                        let f_n = d.kappa_n * x5 + d.d_n * u5;
+                        let a5 = d.mu56 * (f_b_sum - f_n + s.f_interference) - d.g_bar;
+                        (a5, 0.0)
+                    },
+                )
+            },
+        );
+        let [p0, p1, p2] = next.p;
+        let [v0, v1, v2] = next.v;
+        *y = [
+            p0.lo(),
+            p0.hi(),
+            p1.lo(),
+            p1.hi(),
+            p2.lo(),
+            p2.hi(),
+            v0.lo(),
+            v0.hi(),
+            v1.lo(),
+            v1.hi(),
+            v2.lo(),
+            v2.hi(),
+        ];
     }
 
     fn switches(&self, y: &[f64; 12], out: &mut [f64; MAX_SWITCHES]) -> usize {

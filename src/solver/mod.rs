@@ -13,7 +13,7 @@ mod system;
 pub use dopri5::{Dopri5, Dopri5Options};
 pub use rk4::{Rk4, StageMode};
 pub use stop::{SolverStats, Stop};
-pub use system::{MAX_SWITCHES, OdeSystem, StageSweep, TimeSweep};
+pub use system::{MAX_SWITCHES, OdeSystem, StageSweep, TimeSweep, rk4_classical_step};
 
 /// A solution being stepped forward in τ.
 pub trait Integrator<const N: usize> {

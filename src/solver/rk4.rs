@@ -1,6 +1,8 @@
 //! Classical fixed-step fourth-order Runge-Kutta in τ (the paper's integrator).
 
-use super::{Integrator, OdeSystem, SolverStats, StageSweep, Stop, check_finite};
+use super::{
+    Integrator, OdeSystem, SolverStats, StageSweep, Stop, check_finite, rk4_classical_step,
+};
 
 /// How the RK4 stepper obtains the time-varying terms.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -8,7 +10,9 @@ pub enum StageMode {
     /// From the system's fixed-step sweep (phasor rotation: fast).
     #[default]
     Sweep,
-    /// From [`OdeSystem::stage`] at every stage time (the plain reference path).
+    /// From [`OdeSystem::stage`] at every stage time, and the classical step over
+    /// [`OdeSystem::rhs`] rather than the system's fused [`OdeSystem::rk4_step`]: the plain
+    /// reference path.
     Exact,
 }
 
@@ -68,30 +72,9 @@ impl<'a, const N: usize, S: OdeSystem<N>> Rk4<'a, N, S> {
                 ]
             }
         };
-        let h = self.h;
-        let y = &self.y;
-        let k1 = self.sys.rhs(&s0, y);
-        let mut tmp = [0.0; N];
-        for i in 0..N {
-            tmp[i] = y[i] + 0.5 * h * k1[i];
-        }
-        let k2 = self.sys.rhs(&s1, &tmp);
-        for i in 0..N {
-            tmp[i] = y[i] + 0.5 * h * k2[i];
-        }
-        let k3 = self.sys.rhs(&s1, &tmp);
-        // Fold k1, k2, k3 into k1 + 2 (k2 + k3) before the last stage, in the same order as the
-        // classical formula (bit-identical): only one array stays live across the fourth
-        // right-hand side instead of three, which saves register spills.
-        let mut acc = [0.0; N];
-        for i in 0..N {
-            tmp[i] = y[i] + h * k3[i];
-            acc[i] = k1[i] + 2.0 * (k2[i] + k3[i]);
-        }
-        let k4 = self.sys.rhs(&s2, &tmp);
-        let h6 = h / 6.0;
-        for i in 0..N {
-            self.y[i] += h6 * (acc[i] + k4[i]);
+        match self.mode {
+            StageMode::Sweep => self.sys.rk4_step(&[s0, s1, s2], self.h, &mut self.y),
+            StageMode::Exact => rk4_classical_step(self.sys, &[s0, s1, s2], self.h, &mut self.y),
         }
         self.n += 1;
     }

@@ -21,10 +21,57 @@ pub trait OdeSystem<const N: usize> {
     /// The right-hand side F at the instant described by `stage`.
     fn rhs(&self, stage: &Self::Stage, y: &[f64; N]) -> [f64; N];
 
+    /// One classical RK4 step of `h` from `y` (in place), given the stage terms at the start,
+    /// the midpoint and the end of the step. The default is the textbook formula over
+    /// [`OdeSystem::rhs`] ([`rk4_classical_step`]); a system may override it with a faster form
+    /// of the same arithmetic, which must give the same results bit for bit.
+    #[inline(always)]
+    fn rk4_step(&self, stages: &[Self::Stage; 3], h: f64, y: &mut [f64; N])
+    where
+        Self: Sized,
+    {
+        rk4_classical_step(self, stages, h, y);
+    }
+
     /// Values whose sign changes mark a switch of the right-hand side (contact opening or
     /// closing): fills `out` and returns how many are used. Default: none (a smooth system).
     fn switches(&self, _y: &[f64; N], _out: &mut [f64; MAX_SWITCHES]) -> usize {
         0
+    }
+}
+
+/// The classical RK4 step y += h/6 (k1 + 2 k2 + 2 k3 + k4) over [`OdeSystem::rhs`]: the plain
+/// reference that fused steps are checked against.
+#[inline(always)]
+pub fn rk4_classical_step<const N: usize, S: OdeSystem<N>>(
+    sys: &S,
+    stages: &[S::Stage; 3],
+    h: f64,
+    y: &mut [f64; N],
+) {
+    let [s0, s1, s2] = stages;
+    let k1 = sys.rhs(s0, y);
+    let mut tmp = [0.0; N];
+    for i in 0..N {
+        tmp[i] = y[i] + 0.5 * h * k1[i];
+    }
+    let k2 = sys.rhs(s1, &tmp);
+    for i in 0..N {
+        tmp[i] = y[i] + 0.5 * h * k2[i];
+    }
+    let k3 = sys.rhs(s1, &tmp);
+    // Fold k1, k2, k3 into k1 + 2 (k2 + k3) before the last stage, in the same order as the
+    // classical formula (bit-identical): only one array stays live across the fourth
+    // right-hand side instead of three, which saves register spills.
+    let mut acc = [0.0; N];
+    for i in 0..N {
+        tmp[i] = y[i] + h * k3[i];
+        acc[i] = k1[i] + 2.0 * (k2[i] + k3[i]);
+    }
+    let k4 = sys.rhs(s2, &tmp);
+    let h6 = h / 6.0;
+    for i in 0..N {
+        y[i] += h6 * (acc[i] + k4[i]);
     }
 }
 
