@@ -162,26 +162,51 @@ pub struct Collected {
 pub fn run(
     prepared: &Prepared,
     stride: usize,
+    csv: Option<&mut dyn Write>,
+    stop: &AtomicBool,
+) -> Result<Collected, StudyError> {
+    stream(prepared, Some(stride.max(1)), csv, stop)
+}
+
+/// Runs `prepared` for its amplitude summary only (`samples` is empty): the outputs stream
+/// through the summary, so the memory used does not grow with the duration.
+pub fn run_summary(prepared: &Prepared, stop: &AtomicBool) -> Result<Collected, StudyError> {
+    stream(prepared, None, None, stop)
+}
+
+/// One pass over the states: the summary from the states themselves, the SI [`Response`] (a
+/// cosine and the gear angles, most of the cost of an output) only for the outputs that are
+/// kept or written. Same values as summarising every `Response`, bit for bit.
+fn stream(
+    prepared: &Prepared,
+    stride: Option<usize>,
     mut csv: Option<&mut dyn Write>,
     stop: &AtomicBool,
 ) -> Result<Collected, StudyError> {
     let sim = &prepared.simulation;
     let mut summary = RunningSummary::new(0.5 * sim.options().duration_s);
-    let mut samples = Vec::with_capacity(sim.output_count() / stride.max(1) + 1);
+    let mut samples = match stride {
+        Some(stride) => Vec::with_capacity(sim.output_count() / stride + 1),
+        None => Vec::new(),
+    };
     let mut csv_error = None;
     let mut k = 0usize;
     let report = sim
-        .run(|r| {
-            summary.push(r);
-            if k.is_multiple_of(stride.max(1)) {
-                samples.push(*r);
-            }
+        .run_states(|o| {
+            summary.push_values(o.t_s(), o.displacements_m(), &o.contacts());
+            let keep = stride.is_some_and(|s| k.is_multiple_of(s));
             k += 1;
-            if let Some(w) = csv.as_mut()
-                && let Err(e) = crate::csv::write_row(w, r)
-            {
-                csv_error = Some(e);
-                return ControlFlow::Break(());
+            if keep || csv.is_some() {
+                let r = o.response();
+                if keep {
+                    samples.push(r);
+                }
+                if let Some(w) = csv.as_mut()
+                    && let Err(e) = crate::csv::write_row(w, &r)
+                {
+                    csv_error = Some(e);
+                    return ControlFlow::Break(());
+                }
             }
             continue_unless(stop)
         })

@@ -389,17 +389,19 @@ pub fn run_study(
             let mut lo = [f64::INFINITY; 7];
             let mut hi = [f64::NEG_INFINITY; 7];
             let mut k = 0usize;
-            sim.run(|r| {
-                summary.push(r);
-                if r.t_s < half_s {
-                    let v = r.summary_values_m();
+            // From the states: the SI response (a cosine and the gear angles per output) only
+            // for the samples kept; the same values as from every response, bit for bit.
+            sim.run_states(|o| {
+                let (t_s, v) = (o.t_s(), o.displacements_m());
+                summary.push_values(t_s, v, &o.contacts());
+                if t_s < half_s {
                     for i in 0..7 {
                         lo[i] = lo[i].min(v[i]);
                         hi[i] = hi[i].max(v[i]);
                     }
                 }
                 if k.is_multiple_of(stride) {
-                    samples.push(*r);
+                    samples.push(o.response());
                 }
                 k += 1;
                 if stop.load(std::sync::atomic::Ordering::Relaxed) {
