@@ -1,5 +1,6 @@
 //! Criterion benchmarks of the hot paths: one RK4 step of each model, a DOPRI5 run, a whole
-//! 0.05 s simulation, and saving a `compare` recording. `scripts/bench.sh` prints the table.
+//! 0.05 s simulation (with samples for a recording, and summaries only), and saving a `compare`
+//! recording. A Q-map cell is in `benches/resonance.rs`. `scripts/bench.sh` prints the table.
 
 use std::hint::black_box;
 use std::sync::atomic::AtomicBool;
@@ -77,6 +78,10 @@ fn simulation(c: &mut Criterion) {
             b.iter(|| black_box(study::run(&p, p.series_stride(), None, &stop).expect("runs")))
         });
     }
+    let p = Prepared::new(&d, SimOptions::default()).expect("valid");
+    g.bench_function("Rk4_0.05s_summary_only", |b| {
+        b.iter(|| black_box(study::run_summary(&p, &stop).expect("runs")))
+    });
     g.finish();
 }
 

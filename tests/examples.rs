@@ -81,3 +81,12 @@ fn own_recording_writes_a_file() {
     let light = number_after(&out, "lightweight: box x5 peak-to-peak");
     assert!(light < ord, "{out}");
 }
+
+/// The summaries-only example runs and prints the amplitudes of every degree of freedom.
+#[test]
+fn summary_only_prints_amplitudes() {
+    let out = run("summary_only", &["ordinary", "0.01"]);
+    assert!(number_after(&out, "steps in") > 0.0, "{out}");
+    let x5 = number_after(&out, "x5: peak-to-peak");
+    assert!(x5 > 0.0 && x5 < 1e-3, "{out}");
+}
