@@ -2,7 +2,7 @@
 //! from the states (no time series kept), so its memory does not grow with the duration.
 //! `scripts/bench.sh` measures its peak memory at two durations.
 //!
-//! Run with `cargo run --release --example summary_only -- ordinary 0.5`.
+//! Run with `cargo run --release --example summary_only -- ordinary 0.5 [rk4|dopri5]`.
 
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
@@ -10,7 +10,7 @@ use std::time::Instant;
 use anyhow::Context;
 use geardyn::analysis::SUMMARY_DOF_NAMES;
 use geardyn::design::Design;
-use geardyn::dynamics::SimOptions;
+use geardyn::dynamics::{IntegratorKind, SimOptions};
 use geardyn::study::{self, Prepared};
 
 fn main() -> anyhow::Result<()> {
@@ -22,11 +22,16 @@ fn main() -> anyhow::Result<()> {
             .with_context(|| format!("duration `{a}`: give seconds, e.g. 0.5"))?,
         None => 0.05,
     };
+    let integrator: IntegratorKind = match args.next() {
+        Some(a) => a.parse().map_err(anyhow::Error::msg)?,
+        None => IntegratorKind::Rk4,
+    };
     let design = Design::builtin(&name)?;
     let prepared = Prepared::new(
         &design,
         SimOptions {
             duration_s,
+            integrator,
             ..SimOptions::default()
         },
     )?;
@@ -34,7 +39,8 @@ fn main() -> anyhow::Result<()> {
     let c = study::run_summary(&prepared, &AtomicBool::new(false))?;
     let seconds = start.elapsed().as_secs_f64();
     println!(
-        "{name}: {duration_s} s simulated, {} steps in {seconds:.3} s ({:.4} simulated s per s)",
+        "{name}: {duration_s} s simulated ({integrator:?}), {} steps in {seconds:.4} s \
+         ({:.4} simulated s per s)",
         c.report.stats.steps,
         duration_s / seconds
     );
