@@ -9,43 +9,150 @@
 
 use std::ops::{Add, Mul, Sub};
 
-/// Two lanes `[lo, hi]`.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-#[repr(C, align(16))]
-pub(crate) struct F2(pub [f64; 2]);
+pub(crate) use imp::F2;
+
+/// On x86-64 a pair is an SSE2 register (`__m128d`, part of the baseline target), so that the
+/// pairing is the one written here: given plain `[f64; 2]` lanes, LLVM's vectoriser packs
+/// whichever scalars it likes, across pairs and stages, and the shuffles to do so cost more than
+/// the packing saves.
+#[cfg(target_arch = "x86_64")]
+mod imp {
+    use std::arch::x86_64::{
+        __m128d, _mm_add_pd, _mm_cvtsd_f64, _mm_max_pd, _mm_min_pd, _mm_mul_pd, _mm_set_pd,
+        _mm_set1_pd, _mm_sub_pd, _mm_unpackhi_pd,
+    };
+
+    /// Two lanes `[lo, hi]`.
+    #[derive(Debug, Clone, Copy)]
+    pub(crate) struct F2(__m128d);
+
+    impl F2 {
+        #[inline(always)]
+        pub(crate) fn new(lo: f64, hi: f64) -> Self {
+            // SAFETY (all the intrinsics here): SSE2 is part of every x86-64 CPU.
+            Self(unsafe { _mm_set_pd(hi, lo) })
+        }
+
+        #[inline(always)]
+        pub(crate) fn splat(x: f64) -> Self {
+            Self(unsafe { _mm_set1_pd(x) })
+        }
+
+        #[inline(always)]
+        pub(crate) fn lo(self) -> f64 {
+            unsafe { _mm_cvtsd_f64(self.0) }
+        }
+
+        #[inline(always)]
+        pub(crate) fn hi(self) -> f64 {
+            unsafe { _mm_cvtsd_f64(_mm_unpackhi_pd(self.0, self.0)) }
+        }
+
+        /// The dead zone of [`crate::model::dead_zone`] in both lanes, given -β and β (the
+        /// negation done once, when the coefficients are built; it is exact). `maxpd(a, b)` is
+        /// `a > b ? a : b` and `minpd(a, b)` is `a < b ? a : b`, so these are its two
+        /// compare-selects exactly, a NaN u passing both unchanged.
+        #[inline(always)]
+        pub(crate) fn dead_zone(self, neg_beta: F2, beta: F2) -> F2 {
+            unsafe {
+                let c = _mm_max_pd(neg_beta.0, self.0);
+                let c = _mm_min_pd(beta.0, c);
+                F2(_mm_sub_pd(self.0, c))
+            }
+        }
+
+        #[inline(always)]
+        pub(super) fn add(self, r: F2) -> F2 {
+            F2(unsafe { _mm_add_pd(self.0, r.0) })
+        }
+
+        #[inline(always)]
+        pub(super) fn sub(self, r: F2) -> F2 {
+            F2(unsafe { _mm_sub_pd(self.0, r.0) })
+        }
+
+        #[inline(always)]
+        pub(super) fn mul(self, r: F2) -> F2 {
+            F2(unsafe { _mm_mul_pd(self.0, r.0) })
+        }
+    }
+}
+
+/// Elsewhere, two plain lanes (the compiler packs them as it sees fit).
+#[cfg(not(target_arch = "x86_64"))]
+mod imp {
+    /// Two lanes `[lo, hi]`.
+    #[derive(Debug, Clone, Copy)]
+    pub(crate) struct F2([f64; 2]);
+
+    impl F2 {
+        #[inline(always)]
+        pub(crate) fn new(lo: f64, hi: f64) -> Self {
+            Self([lo, hi])
+        }
+
+        #[inline(always)]
+        pub(crate) fn splat(x: f64) -> Self {
+            Self([x, x])
+        }
+
+        #[inline(always)]
+        pub(crate) fn lo(self) -> f64 {
+            self.0[0]
+        }
+
+        #[inline(always)]
+        pub(crate) fn hi(self) -> f64 {
+            self.0[1]
+        }
+
+        /// The dead zone of [`crate::model::dead_zone`] in both lanes, given -β and β.
+        #[inline(always)]
+        pub(crate) fn dead_zone(self, neg_beta: F2, beta: F2) -> F2 {
+            let lane = |u: f64, lo: f64, hi: f64| {
+                let c = if u < lo { lo } else { u };
+                let c = if c > hi { hi } else { c };
+                u - c
+            };
+            F2([
+                lane(self.0[0], neg_beta.0[0], beta.0[0]),
+                lane(self.0[1], neg_beta.0[1], beta.0[1]),
+            ])
+        }
+
+        #[inline(always)]
+        pub(super) fn add(self, r: F2) -> F2 {
+            F2([self.0[0] + r.0[0], self.0[1] + r.0[1]])
+        }
+
+        #[inline(always)]
+        pub(super) fn sub(self, r: F2) -> F2 {
+            F2([self.0[0] - r.0[0], self.0[1] - r.0[1]])
+        }
+
+        #[inline(always)]
+        pub(super) fn mul(self, r: F2) -> F2 {
+            F2([self.0[0] * r.0[0], self.0[1] * r.0[1]])
+        }
+    }
+}
 
 impl F2 {
     #[inline(always)]
-    pub(crate) fn new(lo: f64, hi: f64) -> Self {
-        Self([lo, hi])
+    pub(crate) fn from_array(a: [f64; 2]) -> Self {
+        Self::new(a[0], a[1])
     }
 
-    #[inline(always)]
-    pub(crate) fn splat(x: f64) -> Self {
-        Self([x, x])
+    /// Both lanes.
+    pub(crate) fn to_array(self) -> [f64; 2] {
+        [self.lo(), self.hi()]
     }
+}
 
-    #[inline(always)]
-    pub(crate) fn lo(self) -> f64 {
-        self.0[0]
-    }
-
-    #[inline(always)]
-    pub(crate) fn hi(self) -> f64 {
-        self.0[1]
-    }
-
-    /// The dead zone of [`super::dead_zone`], lane by lane, given both -β and β (so that the
-    /// negation is done once, when the coefficients are built; it is exact).
-    #[inline(always)]
-    pub(crate) fn dead_zone(self, neg_beta: F2, beta: F2) -> F2 {
-        let lane = |k: usize| {
-            let u = self.0[k];
-            let c = if u < neg_beta.0[k] { neg_beta.0[k] } else { u };
-            let c = if c > beta.0[k] { beta.0[k] } else { c };
-            u - c
-        };
-        F2([lane(0), lane(1)])
+/// Lane by lane, as `f64` compares (so NaN lanes differ).
+impl PartialEq for F2 {
+    fn eq(&self, other: &Self) -> bool {
+        self.to_array() == other.to_array()
     }
 }
 
@@ -53,7 +160,7 @@ impl Add for F2 {
     type Output = F2;
     #[inline(always)]
     fn add(self, r: F2) -> F2 {
-        F2([self.0[0] + r.0[0], self.0[1] + r.0[1]])
+        F2::add(self, r)
     }
 }
 
@@ -61,7 +168,7 @@ impl Sub for F2 {
     type Output = F2;
     #[inline(always)]
     fn sub(self, r: F2) -> F2 {
-        F2([self.0[0] - r.0[0], self.0[1] - r.0[1]])
+        F2::sub(self, r)
     }
 }
 
@@ -69,7 +176,7 @@ impl Mul for F2 {
     type Output = F2;
     #[inline(always)]
     fn mul(self, r: F2) -> F2 {
-        F2([self.0[0] * r.0[0], self.0[1] * r.0[1]])
+        F2::mul(self, r)
     }
 }
 
@@ -77,6 +184,7 @@ impl Mul for F2 {
 mod tests {
     use super::*;
     use crate::model::dead_zone;
+    use std::hint::black_box;
 
     #[test]
     fn the_pair_dead_zone_is_the_scalar_one_bit_for_bit() {
@@ -98,6 +206,9 @@ mod tests {
         for beta in [0.0, -0.0, 1.0, 0.25, f64::INFINITY] {
             for &u in &specials {
                 for &w in &specials {
+                    // Opaque inputs, so that both sides are computed at run time (a constant-
+                    // folded inf - inf is a NaN of the other sign than the CPU's).
+                    let (u, w, beta) = black_box((u, w, beta));
                     let p = F2::new(u, w).dead_zone(F2::splat(-beta), F2::splat(beta));
                     assert_eq!(p.lo().to_bits(), dead_zone(u, beta).to_bits(), "{u} {beta}");
                     assert_eq!(p.hi().to_bits(), dead_zone(w, beta).to_bits(), "{w} {beta}");

@@ -57,7 +57,7 @@ impl Pairs {
     fn new(d: &Dimensionless) -> Self {
         Self {
             neg_beta_mesh: F2::new(-d.beta_mesh[0], -d.beta_mesh[1]),
-            beta_mesh: F2(d.beta_mesh),
+            beta_mesh: F2::from_array(d.beta_mesh),
             damp_mesh: F2::new(d.two_zeta1, d.d2),
             neg_beta_b: F2::new(-d.beta_b[0], -d.beta_b[1]),
             beta_b: F2::new(d.beta_b[0], d.beta_b[1]),
@@ -104,7 +104,8 @@ fn pair_accel(
     let [vm, vb, v45] = y.v;
     let x5 = F2::splat(p45.hi());
     let u5 = F2::splat(v45.hi());
-    let f_m = F2(s.k_mesh) * pm.dead_zone(c.neg_beta_mesh, c.beta_mesh) + c.damp_mesh * vm;
+    let f_m =
+        F2::from_array(s.k_mesh) * pm.dead_zone(c.neg_beta_mesh, c.beta_mesh) + c.damp_mesh * vm;
     let f_b = F2::new(s.k_bearing[0], s.k_bearing[1]) * (pb - x5).dead_zone(c.neg_beta_b, c.beta_b)
         + c.damp_b * (vb - u5);
     let f_b4 = s.k_bearing[2] * dead_zone(p45.lo() - x5.lo(), d.beta_b[2])
@@ -119,7 +120,7 @@ fn pair_accel(
     let lc = c.lambda_c * f_m;
     let dd = F2::new(c.load1, lc.lo()) - c.one_lambda2 * f_m + F2::new(lc.hi(), c.load4) + a12
         - F2::new(a12.hi(), a4)
-        + F2(s.te_accel);
+        + F2::from_array(s.te_accel);
     PairAccel {
         a: [dd, a12, F2::new(a4, a5)],
         a6,
