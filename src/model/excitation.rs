@@ -200,12 +200,14 @@ impl PhasorSweep {
     pub fn next_step(&mut self) -> [Stage; 3] {
         let mid = self.ph.gear.rotated(&self.rot_half.gear);
         self.step += 1;
-        let end = if self.step.is_multiple_of(RESEED_STEPS) {
-            self.reseed_gear()
-        } else {
-            mid.rotated(&self.rot_half.gear)
-        };
-        self.ph.gear = end;
+        // The rotated end is stored, then replaced in place when the phasors are re-seeded:
+        // a choice between two values here (rotated or re-seeded) made LLVM merge them through
+        // a temporary in memory and copy it, on every step.
+        self.ph.gear = mid.rotated(&self.rot_half.gear);
+        if self.step.is_multiple_of(RESEED_STEPS) {
+            self.reseed_gear();
+        }
+        let end = self.ph.gear;
         let mut s1 = self.exc.gear_stage(&mid);
         let mut s2 = self.exc.gear_stage(&end);
         if self.interference {
@@ -216,11 +218,11 @@ impl PhasorSweep {
         [s0, s1, s2]
     }
 
-    /// The end of step number `self.step`, evaluated exactly.
+    /// Sets the phasors to the end of step number `self.step`, evaluated exactly.
     #[cold]
     #[inline(never)]
-    fn reseed_gear(&self) -> Phasors<N_GEAR> {
-        self.exc.gear_at(self.tau0 + self.step as f64 * self.h)
+    fn reseed_gear(&mut self) {
+        self.ph.gear = self.exc.gear_at(self.tau0 + self.step as f64 * self.h);
     }
 
     /// The interference force at the midpoint and the end of the step just begun.
