@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Builds geardyn in release and prints one table of its performance figures:
 #   - ns per RK4 step (flexible 14 states, rigid 12) and the time of a 0.005 s DOPRI5 run, from
-#     the criterion bench `step`,
-#   - simulated seconds per wall second of the default 0.05 s run: `simulate` (samples kept for
-#     its recording) and summaries only (RK4 and DOPRI5); the wall time of 0.01 / 0.05 / 0.25 s,
+#     the criterion bench `step`; the step also as the fastest of 300 batches (example
+#     `step_timing`), which moves less with the load of a shared machine,
+#   - simulated seconds per wall second: `simulate` 0.05 s (samples kept for its recording) and
+#     summaries only (RK4 0.5 s, DOPRI5 0.25 s); the wall time of `simulate` 0.01 / 0.05 / 0.25 s,
 #   - size (MB) and time (s) of writing a `compare` recording,
 #   - Q-map cells per second on 1 and 2 threads and the speed-up,
 #   - the peak memory (max RSS) of a summaries-only run of 0.05 s and of 0.5 s.
@@ -19,7 +20,7 @@ trap 'rm -rf "$tmp"' EXIT
 
 echo "building (release)..." >&2
 cargo build --release --quiet
-cargo build --release --quiet --example summary_only
+cargo build --release --quiet --example summary_only --example step_timing
 cargo bench --bench step --no-run --quiet 2>/dev/null
 
 # Criterion prints "<name>  time:   [low est high]" with a unit after each number; keep the
@@ -39,6 +40,13 @@ flex_ns=$(ns_of rk4_step_flexible)
 rigid_ns=$(ns_of rk4_step_rigid)
 dp_ms=$(awk -v ns="$(ns_of dopri5_0.005s_flexible)" 'BEGIN { if (ns != "?") printf "%.2f", ns / 1e6; else print "?" }')
 
+# The same steps as the fastest of many batches (steadier than criterion's mean under load).
+echo "running the step_timing example..." >&2
+./target/release/examples/step_timing >"$tmp/timing.txt"
+min_ns() { sed -n "s/^RK4 step, $1: \([0-9.]*\) ns.*/\1/p" "$tmp/timing.txt"; }
+flex_min=$(min_ns flexible)
+rigid_min=$(min_ns rigid)
+
 # Wall time of `simulate` (with its recording) from its own report "... in T s, ..." (to 0.01 s).
 sim_seconds() {
     "$bin" simulate --design ordinary --duration "$1" --save "$tmp/d.rrd" >"$tmp/sim.txt"
@@ -52,18 +60,19 @@ rate=$(awk -v t="$t005" 'BEGIN { if (t > 0) printf "%.2f", 0.05 / t; else print 
 
 # Summaries only (example `summary_only`): "... in T s (R simulated s per s)", and the peak
 # memory (max RSS) of the whole process.
-echo "running summaries-only runs (RK4 0.05 s and 0.5 s, DOPRI5 0.05 s)..." >&2
+echo "running summaries-only runs (RK4 0.05 s and 0.5 s, DOPRI5 0.25 s)..." >&2
 summary_run() {
     /usr/bin/time -v "$summary_bin" ordinary "$1" "$2" >"$tmp/sum.txt" 2>"$tmp/time.txt"
 }
 max_rss_mb() { awk '/Maximum resident set size/ { printf "%.1f", $NF / 1024 }' "$tmp/time.txt"; }
 sum_rate() { sed -n 's/.*(\([0-9.]*\) simulated s per s).*/\1/p' "$tmp/sum.txt"; }
+# (The rates come from the longer runs: a 0.1 s run still feels the start-up of the process.)
 summary_run 0.05 rk4
 rss005=$(max_rss_mb)
-rate_sum=$(sum_rate)
 summary_run 0.5 rk4
 rss05=$(max_rss_mb)
-summary_run 0.05 dopri5
+rate_sum=$(sum_rate)
+summary_run 0.25 dopri5
 rate_dp=$(sum_rate)
 
 # "recording: <path> (N MB, T s; ...)"
@@ -91,12 +100,14 @@ q64=$(awk -v r="$q2" 'BEGIN { if (r > 0) printf "%.1f", 4096 / r; else print "?"
 row() { printf '| %-56s | %14s |\n' "$1" "$2"; }
 printf '| %-56s | %14s |\n' "figure" "value"
 printf '|%s|%s|\n' "$(printf -- '-%.0s' $(seq 58))" "$(printf -- '-%.0s' $(seq 16))"
-row "RK4 step, flexible joint (14 states) [ns]" "$flex_ns"
-row "RK4 step, rigid joint (12 states) [ns]" "$rigid_ns"
+row "RK4 step, flexible joint (14 states), criterion [ns]" "$flex_ns"
+row "RK4 step, rigid joint (12 states), criterion [ns]" "$rigid_ns"
+row "RK4 step, flexible, fastest of 300 batches [ns]" "${flex_min:-?}"
+row "RK4 step, rigid, fastest of 300 batches [ns]" "${rigid_min:-?}"
 row "DOPRI5, 0.005 s of the flexible model from rest [ms]" "$dp_ms"
-row "simulate 0.05 s (RK4, samples for a recording): sim. s / s" "$rate"
-row "summaries only 0.05 s, RK4: simulated s per wall s" "${rate_sum:-?}"
-row "summaries only 0.05 s, DOPRI5: simulated s per wall s" "${rate_dp:-?}"
+row "simulate 0.05 s, RK4 (with samples): simulated s / s" "$rate"
+row "summaries only 0.5 s, RK4: simulated s per wall s" "${rate_sum:-?}"
+row "summaries only 0.25 s, DOPRI5: simulated s per wall s" "${rate_dp:-?}"
 row "simulate ordinary 0.01 s: wall time [s]" "${t001:-?}"
 row "simulate ordinary 0.05 s: wall time [s]" "${t005:-?}"
 row "simulate ordinary 0.25 s: wall time [s]" "${t025:-?}"
