@@ -1,15 +1,16 @@
-//! The fused RK4 steps of the reduced models against plain references, over whole runs:
-//! bit for bit against the classical step over `OdeSystem::rhs` (the same arithmetic), and
-//! within 1e-12 against a textbook RK4 over a closure `rhs(τ, y)` with the exact excitation
-//! (which differs from the phasor sweep by rounding only).
+//! The fused RK4 steps of the reduced models against plain references, over whole runs: against
+//! the classical step over `OdeSystem::rhs` with the same phasor sweep (the same equations, the
+//! accelerations summed in another order: a few ulps per step), and against a textbook RK4 over
+//! a closure `rhs(τ, y)` with the exact excitation (no phasors); both within 1e-12 of each
+//! component's largest magnitude over the run. (Measured: ~2e-14 over a whole 0.05 s run.)
 mod common;
 use common::*;
 use geardyn::design::{DesignParams, Joint, builtin_names};
 use geardyn::model::{InitialCondition, Model};
 use geardyn::solver::{Integrator, OdeSystem, Rk4, StageSweep, rk4_classical_step};
 
-/// Steps compared bit for bit: several reseeds of the phasors (every 64 steps) and, from rest,
-/// the start-up impacts (contacts opening and closing).
+/// Steps compared: many re-seeds of the phasors (every 64 steps) and, from rest, the start-up
+/// impacts (contacts opening and closing).
 const STEPS: usize = 20_000;
 
 /// The designs checked: every built-in one, and the ordinary one with the interference on (the
@@ -31,28 +32,42 @@ fn cases() -> Vec<(String, DesignParams)> {
     cases
 }
 
+/// The largest difference between two trajectories, per component relative to the largest
+/// magnitude of that component in `reference`; asserts it is at most 1e-12.
+fn assert_close<const N: usize>(name: &str, run: &[[f64; N]], reference: &[[f64; N]]) {
+    assert_eq!(run.len(), reference.len());
+    for i in 0..N {
+        let scale = reference.iter().fold(0.0_f64, |s, y| s.max(y[i].abs()));
+        let worst = run
+            .iter()
+            .zip(reference)
+            .fold(0.0_f64, |w, (a, b)| w.max((a[i] - b[i]).abs()));
+        assert!(
+            worst <= 1e-12 * scale,
+            "{name}: component {i} differs by {worst:e} of {scale:e}"
+        );
+    }
+}
+
 /// Steps the fused path (`Rk4` with its default sweep mode) and the classical step over `rhs`
-/// with the same sweep side by side, and asserts every state of the run is the same bits.
+/// with the same sweep side by side.
 fn assert_fused_is_classical<const N: usize, S: OdeSystem<N>>(name: &str, sys: &S, y0: [f64; N]) {
     let h = 0.01;
     let mut fused = Rk4::new(sys, 0.0, y0, h);
     let mut sweep = sys.sweep(0.0, h);
     let mut y = y0;
-    for n in 0..STEPS {
+    let (mut run, mut reference) = (vec![y0], vec![y0]);
+    for _ in 0..STEPS {
         fused.step();
         rk4_classical_step(sys, &sweep.next_step(), h, &mut y);
-        for (i, (a, b)) in fused.state().iter().zip(&y).enumerate() {
-            assert_eq!(
-                a.to_bits(),
-                b.to_bits(),
-                "{name}: step {n}, component {i}: fused {a} vs classical {b}"
-            );
-        }
+        run.push(*fused.state());
+        reference.push(y);
     }
+    assert_close(name, &run, &reference);
 }
 
 #[test]
-fn the_fused_steps_are_the_classical_step_bit_for_bit() {
+fn the_fused_steps_follow_the_classical_step() {
     for (name, p) in cases() {
         for init in [InitialCondition::Rest, InitialCondition::Static] {
             let m = Model::new(&p, Joint::Flexible, None);
@@ -89,8 +104,7 @@ fn textbook_rk4<const N: usize>(
     out
 }
 
-/// The whole trajectory of the fused path against the textbook RK4 with the exact excitation:
-/// every component of every state within 1e-12 of the component's largest magnitude.
+/// The whole trajectory of the fused path against the textbook RK4 with the exact excitation.
 fn assert_close_to_textbook<const N: usize, S: OdeSystem<N>>(name: &str, sys: &S, y0: [f64; N]) {
     let h = 0.01;
     let reference = textbook_rk4(|t, y| sys.rhs(&sys.stage(t), y), y0, h, STEPS);
@@ -100,17 +114,7 @@ fn assert_close_to_textbook<const N: usize, S: OdeSystem<N>>(name: &str, sys: &S
         fused.step();
         run.push(*fused.state());
     }
-    for i in 0..N {
-        let scale = reference.iter().fold(0.0_f64, |s, y| s.max(y[i].abs()));
-        let worst = run
-            .iter()
-            .zip(&reference)
-            .fold(0.0_f64, |w, (a, b)| w.max((a[i] - b[i]).abs()));
-        assert!(
-            worst <= 1e-12 * scale,
-            "{name}: component {i} differs by {worst:e} of {scale:e}"
-        );
-    }
+    assert_close(name, &run, &reference);
 }
 
 #[test]
@@ -125,20 +129,37 @@ fn the_fused_steps_follow_a_textbook_rk4_over_the_exact_excitation() {
     }
 }
 
-/// `Simulation` runs take the fused path: the state after a whole default run equals the
-/// classical step's, bit for bit (the end of a 0.05 s run of the ordinary design).
+/// `advance_to` (what `Simulation` runs use) takes the fused step: a whole default 0.05 s run of
+/// the ordinary design (663 105 steps) ends on the same bits as stepping `Rk4::step` one by one,
+/// and stays within 1e-12 of the classical step over `rhs` all along (each component against its
+/// own largest magnitude; measured ~2e-14).
 #[test]
-fn advance_to_uses_the_fused_step_and_stays_bit_identical() {
+fn advance_to_takes_the_fused_step_over_a_whole_run() {
     let m = model("ordinary");
     let sys = m.flexible();
     let y0 = m.initial_state(InitialCondition::Rest);
-    let steps = 50_000u64;
-    let mut fused = Rk4::new(&sys, 0.0, y0, 0.01);
-    let end = fused.advance_to(steps as f64 * 0.01).expect("bounded");
+    let steps = 663_105_u64;
+    let mut whole = Rk4::new(&sys, 0.0, y0, 0.01);
+    let end = whole.advance_to(steps as f64 * 0.01).expect("bounded");
+    let mut one_by_one = Rk4::new(&sys, 0.0, y0, 0.01);
     let mut sweep = sys.sweep(0.0, 0.01);
     let mut y = y0;
+    let (mut worst, mut scale) = ([0.0_f64; 14], [0.0_f64; 14]);
     for _ in 0..steps {
+        one_by_one.step();
         rk4_classical_step(&sys, &sweep.next_step(), 0.01, &mut y);
+        for i in 0..14 {
+            worst[i] = worst[i].max((one_by_one.state()[i] - y[i]).abs());
+            scale[i] = scale[i].max(y[i].abs());
+        }
     }
-    assert_eq!(end.map(f64::to_bits), y.map(f64::to_bits));
+    assert_eq!(end.map(f64::to_bits), one_by_one.state().map(f64::to_bits));
+    for i in 0..14 {
+        assert!(
+            worst[i] <= 1e-12 * scale[i],
+            "component {i} differs by {:e} of {:e}",
+            worst[i],
+            scale[i]
+        );
+    }
 }

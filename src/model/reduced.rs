@@ -28,6 +28,13 @@ pub struct ReducedRigid {
 /// The coefficients of [`Dimensionless`] as the pairs the fused RK4 step uses, built once (the
 /// model's coefficients are fixed at construction, like its excitation). Lane 0 belongs to
 /// the first of each pair of equations, lane 1 to the second.
+///
+/// The accelerations are formed as sums of products of the forces with these folded
+/// coefficients rather than in the nested form of [`common`] and [`mesh_accels`]: the same
+/// equations, but with adds in a shallow tree, so that each of the four serial stages of a step
+/// waits for fewer dependent operations (the step is bound by that chain). The rounding differs
+/// from the plain right-hand side by a few ulps; over a whole 0.05 s run the trajectories agree
+/// to ~2e-14 of each component's range (`tests/step_reference.rs` checks 1e-12).
 #[derive(Debug, Clone, PartialEq)]
 struct Pairs {
     /// -β and β of mesh 1 and 2.
@@ -40,21 +47,26 @@ struct Pairs {
     beta_b: F2,
     /// Damping of bearings 1 and 2.
     damp_b: F2,
-    /// μ1, μ2.
-    mu12: F2,
     /// Ḡ in both lanes.
     g: F2,
-    /// λ_c in both lanes.
-    lambda_c: F2,
-    /// (1, λ2): 1 × f_m1 is f_m1 exactly.
-    one_lambda2: F2,
-    /// λ1 f_T1 and λ4 f_T4 (the same products the plain right-hand side forms).
-    load1: f64,
-    load4: f64,
+    /// (x̄1'', x̄2'') = a_m1 f_m1 + a_m2 f_m2 + a_b (f_b1, f_b2) - Ḡ:
+    /// a_m1 = (-μ1, μ2), a_m2 = (0, -μ2), a_b = (-μ1, -μ2).
+    a_m1: F2,
+    a_m2: F2,
+    a_b: F2,
+    /// (δ̄1'', δ̄2'') = loads + te + d_m1 f_m1 + d_m2 f_m2 + a_b (f_b1, f_b2) + d_b (f_b2, f_b4),
+    /// Ḡ cancelling: loads = (λ1 f_T1, λ4 f_T4), d_m1 = (-(1 + μ1 + μ2), λc + μ2),
+    /// d_m2 = (λc + μ2, -(λ2 + μ2 + μ4)), d_b = (μ2, μ4).
+    loads: F2,
+    d_m1: F2,
+    d_m2: F2,
+    d_b: F2,
+    /// The box's mass factor (μ5 flexible, μ56 rigid) in both lanes, for μ (f_b1, f_b2).
+    mu_box: F2,
 }
 
 impl Pairs {
-    fn new(d: &Dimensionless) -> Self {
+    fn new(d: &Dimensionless, flexible: bool) -> Self {
         Self {
             neg_beta_mesh: F2::new(-d.beta_mesh[0], -d.beta_mesh[1]),
             beta_mesh: F2::from_array(d.beta_mesh),
@@ -62,12 +74,15 @@ impl Pairs {
             neg_beta_b: F2::new(-d.beta_b[0], -d.beta_b[1]),
             beta_b: F2::new(d.beta_b[0], d.beta_b[1]),
             damp_b: F2::new(d.d_b[0], d.d_b[1]),
-            mu12: F2::new(d.mu1, d.mu2),
             g: F2::splat(d.g_bar),
-            lambda_c: F2::splat(d.lambda_c),
-            one_lambda2: F2::new(1.0, d.lambda2),
-            load1: d.lambda1 * d.f_t1,
-            load4: d.lambda4 * d.f_t4,
+            a_m1: F2::new(-d.mu1, d.mu2),
+            a_m2: F2::new(0.0, -d.mu2),
+            a_b: F2::new(-d.mu1, -d.mu2),
+            loads: F2::new(d.lambda1 * d.f_t1, d.lambda4 * d.f_t4),
+            d_m1: F2::new(-(1.0 + d.mu1 + d.mu2), d.lambda_c + d.mu2),
+            d_m2: F2::new(d.lambda_c + d.mu2, -(d.lambda2 + d.mu2 + d.mu4)),
+            d_b: F2::new(d.mu2, d.mu4),
+            mu_box: F2::splat(if flexible { d.mu5 } else { d.mu56 }),
         }
     }
 }
@@ -89,16 +104,16 @@ struct PairAccel {
     a6: f64,
 }
 
-/// The gear part of the right-hand side in pairs: the same operations, in the same order, as
-/// [`common`] and [`mesh_accels`] (so the same bits), with the box's acceleration left to the
-/// joint (`box_accel`, given f_b1 + f_b2 + f_b4 summed in that order, returns x̄5'' and x̄6'').
+/// The gear part of the right-hand side in pairs: the forces as in [`common`] (the same
+/// operations), the accelerations in the folded form of [`Pairs`]; the box's acceleration is
+/// left to the joint (`box_accel`, given (f_b1, f_b2) and f_b4, returns x̄5'' and x̄6'').
 #[inline(always)]
 fn pair_accel(
     c: &Pairs,
     d: &Dimensionless,
     s: &Stage,
     y: &PairState,
-    box_accel: impl Fn(f64) -> (f64, f64),
+    box_accel: impl Fn(F2, f64) -> (f64, f64),
 ) -> PairAccel {
     let [pm, pb, p45] = y.p;
     let [vm, vb, v45] = y.v;
@@ -110,17 +125,14 @@ fn pair_accel(
         + c.damp_b * (vb - u5);
     let f_b4 = s.k_bearing[2] * dead_zone(p45.lo() - x5.lo(), d.beta_b[2])
         + d.d_b[2] * (v45.lo() - u5.lo());
-    // (-f_m1 - f_b1, f_m1 - f_m2 - f_b2): x - (+0) is x exactly, signed zeros included.
-    let t = F2::new(-f_m.lo(), f_m.lo()) - F2::new(0.0, f_m.hi());
-    let a12 = c.mu12 * (t - f_b) - c.g;
+    let fm1 = F2::splat(f_m.lo());
+    let fm2 = F2::splat(f_m.hi());
+    let a12 = (c.a_m1 * fm1 - c.g) + (c.a_m2 * fm2 + c.a_b * f_b);
     let a4 = d.mu4 * (f_m.hi() - f_b4) - d.g_bar;
-    let (a5, a6) = box_accel(f_b.lo() + f_b.hi() + f_b4);
-    // δ̄1'' = λ1 f_T1 - f_m1 + λc f_m2 + a1 - a2 + te1,
-    // δ̄2'' = λc f_m1 - λ2 f_m2 + λ4 f_T4 + a2 - a4 + te2, term by term in both lanes.
-    let lc = c.lambda_c * f_m;
-    let dd = F2::new(c.load1, lc.lo()) - c.one_lambda2 * f_m + F2::new(lc.hi(), c.load4) + a12
-        - F2::new(a12.hi(), a4)
-        + F2::from_array(s.te_accel);
+    let (a5, a6) = box_accel(f_b, f_b4);
+    let dd = ((F2::from_array(s.te_accel) + c.loads) + c.d_m1 * fm1)
+        + (c.d_m2 * fm2 + c.a_b * f_b)
+        + c.d_b * F2::new(f_b.hi(), f_b4);
     PairAccel {
         a: [dd, a12, F2::new(a4, a5)],
         a6,
@@ -128,7 +140,7 @@ fn pair_accel(
 }
 
 /// The classical RK4 step (as [`crate::solver::rk4_classical_step`], operation for operation)
-/// over a right-hand side in pairs; the position derivatives are the velocities.
+/// over a right-hand side in pairs; the position slopes are the stage velocities.
 #[inline(always)]
 fn pair_rk4_step(
     stages: &[Stage; 3],
@@ -238,7 +250,7 @@ impl ReducedFlexible {
         let d = Dimensionless::new(p);
         Self {
             exc: Excitation::new(&d),
-            pairs: Pairs::new(&d),
+            pairs: Pairs::new(&d, true),
             d,
         }
     }
@@ -255,7 +267,7 @@ impl ReducedRigid {
         let d = Dimensionless::new(p);
         Self {
             exc: Excitation::new(&d),
-            pairs: Pairs::new(&d),
+            pairs: Pairs::new(&d, false),
             d,
         }
     }
@@ -289,8 +301,8 @@ impl OdeSystem<14> for ReducedFlexible {
         ]
     }
 
-    /// The step in pairs ([`pair_rk4_step`]): the same arithmetic as the classical step over
-    /// [`OdeSystem::rhs`], bit for bit, in about half the instructions.
+    /// The step in pairs ([`pair_rk4_step`], [`pair_accel`]): the classical step over the same
+    /// equations as [`OdeSystem::rhs`], to a few ulps (see [`Pairs`]).
     #[inline(always)]
     fn rk4_step(&self, stages: &[Stage; 3], h: f64, y: &mut [f64; 14]) {
         let (c, d) = (&self.pairs, &self.d);
@@ -323,10 +335,13 @@ impl OdeSystem<14> for ReducedFlexible {
                     s,
                     q,
                     #[inline(always)]
-                    |f_b_sum| {
+                    |f_b, f_b4| {
                         let f56 = d.kappa56 * (x5 - q.x6) + d.d56 * (u5 - q.u6);
                         let f_n = d.kappa_n * q.x6 + d.d_n * q.u6;
-                        let a5 = d.mu5 * (f_b_sum - f56 + s.f_interference) - d.g_bar;
+                        // μ5 (f_b1 + f_b2 + f_b4 - f56 + f_int) - Ḡ, distributed.
+                        let mb = c.mu_box * f_b;
+                        let a5 = (mb.lo() + mb.hi() + d.mu5 * f_b4)
+                            + (d.mu5 * s.f_interference - d.g_bar - d.mu5 * f56);
                         let a6 = d.mu6 * (f56 - f_n) - d.g_bar;
                         (a5, a6)
                     },
@@ -384,8 +399,8 @@ impl OdeSystem<12> for ReducedRigid {
         ]
     }
 
-    /// The step in pairs ([`pair_rk4_step`]), bit for bit the classical step over
-    /// [`OdeSystem::rhs`]; x̄6 ≡ x̄5 is not a state, so the scalar lanes stay 0 (and unused).
+    /// The step in pairs ([`pair_rk4_step`], [`pair_accel`]), as for the flexible joint; x̄6 ≡ x̄5
+    /// is not a state, so the scalar lanes stay 0 (and unused).
     #[inline(always)]
     fn rk4_step(&self, stages: &[Stage; 3], h: f64, y: &mut [f64; 12]) {
         let (c, d) = (&self.pairs, &self.d);
@@ -418,9 +433,12 @@ impl OdeSystem<12> for ReducedRigid {
                     s,
                     q,
                     #[inline(always)]
-                    |f_b_sum| {
+                    |f_b, f_b4| {
                         let f_n = d.kappa_n * x5 + d.d_n * u5;
-                        let a5 = d.mu56 * (f_b_sum - f_n + s.f_interference) - d.g_bar;
+                        // μ56 (f_b1 + f_b2 + f_b4 - f_n + f_int) - Ḡ, distributed.
+                        let mb = c.mu_box * f_b;
+                        let a5 = (mb.lo() + mb.hi() + d.mu56 * f_b4)
+                            + (d.mu56 * s.f_interference - d.g_bar - d.mu56 * f_n);
                         (a5, 0.0)
                     },
                 )

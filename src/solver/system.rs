@@ -24,7 +24,8 @@ pub trait OdeSystem<const N: usize> {
     /// One classical RK4 step of `h` from `y` (in place), given the stage terms at the start,
     /// the midpoint and the end of the step. The default is the textbook formula over
     /// [`OdeSystem::rhs`] ([`rk4_classical_step`]); a system may override it with a faster form
-    /// of the same arithmetic, which must give the same results bit for bit.
+    /// of the same equations, which must agree with the default to rounding (the reduced
+    /// models' fused steps stay within ~2e-14 of it over whole runs).
     #[inline(always)]
     fn rk4_step(&self, stages: &[Self::Stage; 3], h: f64, y: &mut [f64; N])
     where
