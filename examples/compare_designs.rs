@@ -27,7 +27,7 @@ fn main() -> anyhow::Result<()> {
         .par_iter()
         .map(|name| -> anyhow::Result<_> {
             let prepared = Prepared::new(&Design::builtin(name)?, options)?;
-            Ok(study::run(&prepared, usize::MAX, None, &stop)?.summary)
+            Ok(study::run_summary(&prepared, &stop)?.summary)
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
     print!("{:<8}", "DOF");

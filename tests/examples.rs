@@ -112,3 +112,12 @@ fn compare_designs_reproduces_the_papers_ratios() {
         "lightweight / composite x5: {lightweight_over_composite}"
     );
 }
+
+/// The summaries-only example runs and prints the amplitudes of every degree of freedom.
+#[test]
+fn summary_only_prints_amplitudes() {
+    let out = run("summary_only", &["ordinary", "0.01"]);
+    assert!(number_after(&out, "steps in") > 0.0, "{out}");
+    let x5 = number_after(&out, "x5: peak-to-peak");
+    assert!(x5 > 0.0 && x5 < 1e-3, "{out}");
+}
