@@ -301,8 +301,8 @@ impl OdeSystem<14> for ReducedFlexible {
         ]
     }
 
-    /// The step in pairs ([`pair_rk4_step`], [`pair_accel`]): the classical step over the same
-    /// equations as [`OdeSystem::rhs`], to a few ulps (see [`Pairs`]).
+    /// The step in pairs (`pair_rk4_step`, `pair_accel`): the classical step over the same
+    /// equations as [`OdeSystem::rhs`], to a few ulps (see `Pairs` in `model::pair`).
     #[inline(always)]
     fn rk4_step(&self, stages: &[Stage; 3], h: f64, y: &mut [f64; 14]) {
         let (c, d) = (&self.pairs, &self.d);
@@ -399,7 +399,7 @@ impl OdeSystem<12> for ReducedRigid {
         ]
     }
 
-    /// The step in pairs ([`pair_rk4_step`], [`pair_accel`]), as for the flexible joint; x̄6 ≡ x̄5
+    /// The step in pairs (`pair_rk4_step`, `pair_accel`), as for the flexible joint; x̄6 ≡ x̄5
     /// is not a state, so the scalar lanes stay 0 (and unused).
     #[inline(always)]
     fn rk4_step(&self, stages: &[Stage; 3], h: f64, y: &mut [f64; 12]) {
