@@ -168,6 +168,8 @@ pub fn write_recording(
     scene::log_coordinates(&rec, runs)?;
     for run in runs {
         scene::log_machine(&rec, run)?;
+        // The static meshes first in the file, before the transforms that move them.
+        rec.flush_blocking()?;
         scene::log_motion(&rec, run, magnify)?;
         series::log_series(&rec, run, layout)?;
     }

@@ -362,6 +362,10 @@ pub fn write_demo(
             _ => comparison::log(&rec, chapter, demo)?,
         };
         log_chapter_text(&rec, chapter, &markdown)?;
+        // Logged rows (meshes, styles, the text) wait in the batcher while columns go straight
+        // out; flushing here keeps the file in chapter order, so a viewer that plays while it
+        // is still loading has each chapter complete when it gets there.
+        rec.flush_blocking()?;
         // The last chapter stays on screen when the story ends.
         if chapter.number < CHAPTERS.len() {
             clear_scene(&rec, chapter)?;
