@@ -147,6 +147,23 @@ fn the_demo_recording_holds_every_chapter_on_one_story_timeline() {
         assert!(rec.temporal_rows(&format!("/plots/ch6/{d}/x5")) > 100);
     }
 
+    // The file is in playing order: all of chapter 1's content (meshes, text) comes before
+    // anything of chapter 2, so a viewer that plays while loading has chapter 1 complete.
+    let position = |pred: &dyn Fn(&str) -> bool| {
+        rec.chunks
+            .iter()
+            .position(|c| pred(&c.entity_path().to_string()))
+    };
+    let first_ch2 = position(&|e| e.starts_with("/scene/ch2") || e.starts_with("/plots/ch2"));
+    let last_ch1 = rec.chunks.iter().rposition(|c| {
+        // (The Clear that ends chapter 1 may come later: it is timed at chapter 2's start.)
+        c.entity_path().to_string().starts_with("/scene/ch1")
+            && !has_component(c, "Clear:is_recursive")
+    });
+    let first_text = position(&|e| e == "/chapter");
+    assert!(last_ch1 < first_ch2, "{last_ch1:?} {first_ch2:?}");
+    assert!(first_text < first_ch2, "{first_text:?} {first_ch2:?}");
+
     // One timeline, and every row inside its chapter's range of the story.
     let end_ns = (CHAPTERS[CHAPTERS.len() - 1].end_s() * 1e9) as i64;
     for chunk in rec.chunks.iter().filter(|c| !c.is_static()) {
