@@ -3,28 +3,36 @@
 //! minimum is the steadiest estimate of the undisturbed cost (criterion's estimate, in
 //! `cargo bench --bench step`, is a mean and moves with the load).
 //!
+//! It times every compiled copy of the fused step this CPU can run (`StepPath`: AVX-512, FMA,
+//! portable; all give the same bits), batch by batch in turn so that they see the same load.
+//! The first line per joint is the path a model takes by default.
+//!
 //! Run with `cargo run --release --example step_timing`.
 
 use std::hint::black_box;
 use std::time::Instant;
 
 use geardyn::design::{Design, Joint};
-use geardyn::model::{InitialCondition, Model};
+use geardyn::model::{InitialCondition, Model, StepPath};
 use geardyn::solver::{Integrator, OdeSystem, Rk4};
 
 const BATCHES: usize = 300;
 const STEPS_PER_BATCH: usize = 20_000;
 
-/// The fastest batch, in ns per step, of `BATCHES` batches of `STEPS_PER_BATCH` steps.
-fn min_ns_per_step<const N: usize, S: OdeSystem<N>>(rk: &mut Rk4<'_, N, S>) -> f64 {
-    let mut best = f64::INFINITY;
+/// The fastest batch, in ns per step, of `BATCHES` batches of `STEPS_PER_BATCH` steps of each
+/// system, the systems taking turns batch by batch.
+fn min_ns_per_step<const N: usize, S: OdeSystem<N>>(systems: &[S], y0: [f64; N]) -> Vec<f64> {
+    let mut rks: Vec<Rk4<'_, N, S>> = systems.iter().map(|s| Rk4::new(s, 0.0, y0, 0.01)).collect();
+    let mut best = vec![f64::INFINITY; rks.len()];
     for _ in 0..BATCHES {
-        let start = Instant::now();
-        for _ in 0..STEPS_PER_BATCH {
-            rk.step();
-            black_box(rk.state());
+        for (rk, best) in rks.iter_mut().zip(&mut best) {
+            let start = Instant::now();
+            for _ in 0..STEPS_PER_BATCH {
+                rk.step();
+                black_box(rk.state());
+            }
+            *best = best.min(start.elapsed().as_secs_f64() * 1e9 / STEPS_PER_BATCH as f64);
         }
-        best = best.min(start.elapsed().as_secs_f64() * 1e9 / STEPS_PER_BATCH as f64);
     }
     best
 }
@@ -33,17 +41,34 @@ fn main() -> anyhow::Result<()> {
     let d = Design::builtin("ordinary")?;
     let flexible = Model::new(&d.params, Joint::Flexible, None);
     let rigid = Model::new(&d.params, Joint::Rigid, None);
-    let (sys_f, sys_r) = (flexible.flexible(), rigid.rigid());
+    // The default path first, then the others this CPU has.
+    let detected = StepPath::detected();
+    let mut paths = vec![detected];
+    paths.extend(
+        StepPath::ALL
+            .into_iter()
+            .filter(|p| *p != detected && p.is_available()),
+    );
     let y0 = flexible.initial_state(InitialCondition::Rest);
-    let mut rk_f = Rk4::new(&sys_f, 0.0, y0, 0.01);
-    let mut rk_r = Rk4::new(&sys_r, 0.0, Model::narrow_rigid(&y0), 0.01);
-    println!(
-        "RK4 step, flexible: {:.1} ns (fastest of {BATCHES} batches of {STEPS_PER_BATCH})",
-        min_ns_per_step(&mut rk_f)
-    );
-    println!(
-        "RK4 step, rigid: {:.1} ns (fastest of {BATCHES} batches of {STEPS_PER_BATCH})",
-        min_ns_per_step(&mut rk_r)
-    );
+    let sys_f: Vec<_> = paths
+        .iter()
+        .filter_map(|&p| flexible.flexible().with_step_path(p))
+        .collect();
+    let sys_r: Vec<_> = paths
+        .iter()
+        .filter_map(|&p| rigid.rigid().with_step_path(p))
+        .collect();
+    let report = |joint: &str, ns: &[f64]| {
+        println!(
+            "RK4 step, {joint}: {:.1} ns (fastest of {BATCHES} batches of {STEPS_PER_BATCH}, path {})",
+            ns[0],
+            paths[0].name()
+        );
+        for (p, ns) in paths.iter().zip(ns).skip(1) {
+            println!("  path {}: {ns:.1} ns", p.name());
+        }
+    };
+    report("flexible", &min_ns_per_step(&sys_f, y0));
+    report("rigid", &min_ns_per_step(&sys_r, Model::narrow_rigid(&y0)));
     Ok(())
 }

@@ -2,11 +2,13 @@
 //! the classical step over `OdeSystem::rhs` with the same phasor sweep (the same equations, the
 //! accelerations summed in another order: a few ulps per step), and against a textbook RK4 over
 //! a closure `rhs(τ, y)` with the exact excitation (no phasors); both within 1e-12 of each
-//! component's largest magnitude over the run. (Measured: ~2e-14 over a whole 0.05 s run.)
+//! component's largest magnitude over the run. (Measured: ~4e-14 over a whole 0.05 s run.)
+//! And the compiled copies of the fused step (`StepPath`: AVX-512, FMA, portable) against each
+//! other, bit for bit.
 mod common;
 use common::*;
 use geardyn::design::{DesignParams, Joint, builtin_names};
-use geardyn::model::{InitialCondition, Model};
+use geardyn::model::{InitialCondition, Model, StepPath};
 use geardyn::solver::{Integrator, OdeSystem, Rk4, StageSweep, rk4_classical_step};
 
 /// Steps compared: many re-seeds of the phasors (every 64 steps) and, from rest, the start-up
@@ -132,7 +134,7 @@ fn the_fused_steps_follow_a_textbook_rk4_over_the_exact_excitation() {
 /// `advance_to` (what `Simulation` runs use) takes the fused step: a whole default 0.05 s run of
 /// the ordinary design (663 105 steps) ends on the same bits as stepping `Rk4::step` one by one,
 /// and stays within 1e-12 of the classical step over `rhs` all along (each component against its
-/// own largest magnitude; measured ~2e-14).
+/// own largest magnitude; measured ~4e-14).
 #[test]
 fn advance_to_takes_the_fused_step_over_a_whole_run() {
     let m = model("ordinary");
@@ -154,6 +156,8 @@ fn advance_to_takes_the_fused_step_over_a_whole_run() {
         }
     }
     assert_eq!(end.map(f64::to_bits), one_by_one.state().map(f64::to_bits));
+    let relative = (0..14).fold(0.0_f64, |r, i| r.max(worst[i] / scale[i]));
+    eprintln!("fused against classical over {steps} steps: {relative:.1e} of a component's range");
     for i in 0..14 {
         assert!(
             worst[i] <= 1e-12 * scale[i],
@@ -162,4 +166,76 @@ fn advance_to_takes_the_fused_step_over_a_whole_run() {
             scale[i]
         );
     }
+}
+
+/// Steps `STEPS` from `y0` and returns every state.
+fn trajectory<const N: usize, S: OdeSystem<N>>(sys: &S, y0: [f64; N]) -> Vec<[f64; N]> {
+    let mut rk = Rk4::new(sys, 0.0, y0, 0.01);
+    let mut run = vec![y0];
+    for _ in 0..STEPS {
+        rk.step();
+        run.push(*rk.state());
+    }
+    run
+}
+
+/// Bit for bit: every state of `run` is the one of `reference`.
+fn assert_same_bits<const N: usize>(name: &str, run: &[[f64; N]], reference: &[[f64; N]]) {
+    for (n, (a, b)) in run.iter().zip(reference).enumerate() {
+        let (a, b) = (a.map(f64::to_bits), b.map(f64::to_bits));
+        assert_eq!(a, b, "{name}: the states differ after {n} steps");
+    }
+}
+
+/// The multiply-adds are rounded once on every path, so the hardware copies (FMA, AVX-512) give
+/// the bits of the portable one (`f64::mul_add`), over start-up impacts and phasor re-seeds. A
+/// path this CPU lacks is reported and skipped; the portable one runs everywhere.
+#[test]
+fn every_step_path_gives_the_same_bits() {
+    let available: Vec<StepPath> = StepPath::ALL
+        .into_iter()
+        .filter(|p| p.is_available())
+        .collect();
+    eprintln!(
+        "step paths on this CPU: {:?} (detected: {:?})",
+        available,
+        StepPath::detected()
+    );
+    assert!(available.contains(&StepPath::Portable));
+    for (name, p) in cases() {
+        for init in [InitialCondition::Rest, InitialCondition::Static] {
+            let m = Model::new(&p, Joint::Flexible, None);
+            let y0 = m.initial_state(init);
+            let portable = m
+                .flexible()
+                .with_step_path(StepPath::Portable)
+                .expect("always");
+            let reference = trajectory(&portable, y0);
+            let m_r = Model::new(&p, Joint::Rigid, None);
+            let y0_r = Model::narrow_rigid(&m_r.initial_state(init));
+            let portable_r = m_r
+                .rigid()
+                .with_step_path(StepPath::Portable)
+                .expect("always");
+            let reference_r = trajectory(&portable_r, y0_r);
+            for &path in &available {
+                let sys = m.flexible().with_step_path(path).expect("available");
+                assert_eq!(sys.step_path(), path);
+                let label = format!("{name} {init:?} flexible, {path:?}");
+                assert_same_bits(&label, &trajectory(&sys, y0), &reference);
+                let sys = m_r.rigid().with_step_path(path).expect("available");
+                let label = format!("{name} {init:?} rigid, {path:?}");
+                assert_same_bits(&label, &trajectory(&sys, y0_r), &reference_r);
+            }
+        }
+    }
+}
+
+/// A new model takes the fastest path of the CPU.
+#[test]
+fn models_take_the_detected_path() {
+    let m = model("ordinary");
+    assert_eq!(m.flexible().step_path(), StepPath::detected());
+    assert_eq!(m.rigid().step_path(), StepPath::detected());
+    assert!(StepPath::detected().is_available());
 }

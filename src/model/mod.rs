@@ -7,6 +7,7 @@
 mod coefficients;
 mod element;
 mod excitation;
+mod fma;
 mod initial;
 mod output;
 mod pair;
@@ -18,6 +19,7 @@ pub use coefficients::{
 };
 pub use element::{Contact, dead_zone};
 pub use excitation::{Excitation, PhasorSweep, Stage};
+pub use fma::StepPath;
 pub use initial::{InitialCondition, StaticEquilibrium};
 pub use output::{DISPLACEMENT_NAMES, ELEMENT_NAMES, Response};
 pub use physical_form::{PhysicalForces, PhysicalForm};

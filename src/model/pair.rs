@@ -18,8 +18,8 @@ pub(crate) use imp::F2;
 #[cfg(target_arch = "x86_64")]
 mod imp {
     use std::arch::x86_64::{
-        __m128d, _mm_add_pd, _mm_cvtsd_f64, _mm_max_pd, _mm_min_pd, _mm_mul_pd, _mm_set_pd,
-        _mm_set1_pd, _mm_sub_pd, _mm_unpackhi_pd,
+        __m128d, _mm_add_pd, _mm_cvtsd_f64, _mm_fmadd_pd, _mm_max_pd, _mm_min_pd, _mm_mul_pd,
+        _mm_set_pd, _mm_set1_pd, _mm_sub_pd, _mm_unpackhi_pd,
     };
 
     /// Two lanes `[lo, hi]`.
@@ -74,6 +74,17 @@ mod imp {
         #[inline(always)]
         pub(super) fn mul(self, r: F2) -> F2 {
             F2(unsafe { _mm_mul_pd(self.0, r.0) })
+        }
+
+        /// self · b + c in both lanes, rounded once, by the FMA instruction.
+        ///
+        /// # Safety
+        /// The CPU must have FMA. Inlined into code compiled with FMA this is one instruction;
+        /// elsewhere it is a call.
+        #[inline(always)]
+        pub(crate) unsafe fn fmadd(self, b: F2, c: F2) -> F2 {
+            // SAFETY: the caller's.
+            F2(unsafe { _mm_fmadd_pd(self.0, b.0, c.0) })
         }
     }
 }
@@ -141,6 +152,15 @@ impl F2 {
     #[inline(always)]
     pub(crate) fn from_array(a: [f64; 2]) -> Self {
         Self::new(a[0], a[1])
+    }
+
+    /// self · b + c in both lanes, rounded once, as [`f64::mul_add`] lane by lane.
+    #[inline(always)]
+    pub(crate) fn mul_add_lanes(self, b: F2, c: F2) -> F2 {
+        F2::new(
+            self.lo().mul_add(b.lo(), c.lo()),
+            self.hi().mul_add(b.hi(), c.hi()),
+        )
     }
 
     /// Both lanes.

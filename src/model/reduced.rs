@@ -5,6 +5,7 @@
 
 use super::element::dead_zone;
 use super::excitation::{Excitation, PhasorSweep, Stage};
+use super::fma::{Dispatch, FusedStep, MulAdd, StepPath};
 use super::pair::F2;
 use super::{Dimensionless, Physical};
 use crate::solver::{MAX_SWITCHES, OdeSystem};
@@ -15,6 +16,7 @@ pub struct ReducedFlexible {
     d: Dimensionless,
     exc: Excitation,
     pairs: Pairs,
+    dispatch: Dispatch,
 }
 
 /// The reduced model with the rigid box-base joint (12 states).
@@ -23,6 +25,7 @@ pub struct ReducedRigid {
     d: Dimensionless,
     exc: Excitation,
     pairs: Pairs,
+    dispatch: Dispatch,
 }
 
 /// The coefficients of [`Dimensionless`] as the pairs the fused RK4 step uses, built once (the
@@ -31,10 +34,11 @@ pub struct ReducedRigid {
 ///
 /// The accelerations are formed as sums of products of the forces with these folded
 /// coefficients rather than in the nested form of [`common`] and [`mesh_accels`]: the same
-/// equations, but with adds in a shallow tree, so that each of the four serial stages of a step
-/// waits for fewer dependent operations (the step is bound by that chain). The rounding differs
-/// from the plain right-hand side by a few ulps; over a whole 0.05 s run the trajectories agree
-/// to ~2e-14 of each component's range (`tests/step_reference.rs` checks 1e-12).
+/// equations, but as multiply-adds rounded once ([`MulAdd`]) in a shallow tree, so that each of
+/// the four serial stages of a step waits for fewer dependent operations (the step is bound by
+/// that chain). The rounding differs from the plain right-hand side by a few ulps; over a whole
+/// 0.05 s run the trajectories agree to ~4e-14 of each component's range
+/// (`tests/step_reference.rs` checks 1e-12).
 #[derive(Debug, Clone, PartialEq)]
 struct Pairs {
     /// -β and β of mesh 1 and 2.
@@ -47,8 +51,8 @@ struct Pairs {
     beta_b: F2,
     /// Damping of bearings 1 and 2.
     damp_b: F2,
-    /// Ḡ in both lanes.
-    g: F2,
+    /// -Ḡ in both lanes.
+    neg_g: F2,
     /// (x̄1'', x̄2'') = a_m1 f_m1 + a_m2 f_m2 + a_b (f_b1, f_b2) - Ḡ:
     /// a_m1 = (-μ1, μ2), a_m2 = (0, -μ2), a_b = (-μ1, -μ2).
     a_m1: F2,
@@ -61,12 +65,10 @@ struct Pairs {
     d_m1: F2,
     d_m2: F2,
     d_b: F2,
-    /// The box's mass factor (μ5 flexible, μ56 rigid) in both lanes, for μ (f_b1, f_b2).
-    mu_box: F2,
 }
 
 impl Pairs {
-    fn new(d: &Dimensionless, flexible: bool) -> Self {
+    fn new(d: &Dimensionless) -> Self {
         Self {
             neg_beta_mesh: F2::new(-d.beta_mesh[0], -d.beta_mesh[1]),
             beta_mesh: F2::from_array(d.beta_mesh),
@@ -74,7 +76,7 @@ impl Pairs {
             neg_beta_b: F2::new(-d.beta_b[0], -d.beta_b[1]),
             beta_b: F2::new(d.beta_b[0], d.beta_b[1]),
             damp_b: F2::new(d.d_b[0], d.d_b[1]),
-            g: F2::splat(d.g_bar),
+            neg_g: F2::splat(-d.g_bar),
             a_m1: F2::new(-d.mu1, d.mu2),
             a_m2: F2::new(0.0, -d.mu2),
             a_b: F2::new(-d.mu1, -d.mu2),
@@ -82,7 +84,6 @@ impl Pairs {
             d_m1: F2::new(-(1.0 + d.mu1 + d.mu2), d.lambda_c + d.mu2),
             d_m2: F2::new(d.lambda_c + d.mu2, -(d.lambda2 + d.mu2 + d.mu4)),
             d_b: F2::new(d.mu2, d.mu4),
-            mu_box: F2::splat(if flexible { d.mu5 } else { d.mu56 }),
         }
     }
 }
@@ -104,11 +105,14 @@ struct PairAccel {
     a6: f64,
 }
 
-/// The gear part of the right-hand side in pairs: the forces as in [`common`] (the same
-/// operations), the accelerations in the folded form of [`Pairs`]; the box's acceleration is
-/// left to the joint (`box_accel`, given (f_b1, f_b2) and f_b4, returns x̄5'' and x̄6'').
+/// The gear part of the right-hand side in pairs: the forces as in [`common`], the
+/// accelerations in the folded form of [`Pairs`]; the box's acceleration is left to the joint
+/// (`box_accel`, given (f_b1, f_b2) and f_b4, returns x̄5'' and x̄6''). Each damping force
+/// and each sum of products is a multiply-add; the terms that arrive last in the serial chain
+/// (the bearing forces, which wait for the box's velocity) are added last.
 #[inline(always)]
-fn pair_accel(
+fn pair_accel<M: MulAdd>(
+    m: M,
     c: &Pairs,
     d: &Dimensionless,
     s: &Stage,
@@ -119,30 +123,42 @@ fn pair_accel(
     let [vm, vb, v45] = y.v;
     let x5 = F2::splat(p45.hi());
     let u5 = F2::splat(v45.hi());
-    let f_m =
-        F2::from_array(s.k_mesh) * pm.dead_zone(c.neg_beta_mesh, c.beta_mesh) + c.damp_mesh * vm;
-    let f_b = F2::new(s.k_bearing[0], s.k_bearing[1]) * (pb - x5).dead_zone(c.neg_beta_b, c.beta_b)
-        + c.damp_b * (vb - u5);
-    let f_b4 = s.k_bearing[2] * dead_zone(p45.lo() - x5.lo(), d.beta_b[2])
-        + d.d_b[2] * (v45.lo() - u5.lo());
+    let f_m = m.f2(
+        c.damp_mesh,
+        vm,
+        F2::from_array(s.k_mesh) * pm.dead_zone(c.neg_beta_mesh, c.beta_mesh),
+    );
+    let f_b = m.f2(
+        c.damp_b,
+        vb - u5,
+        F2::new(s.k_bearing[0], s.k_bearing[1]) * (pb - x5).dead_zone(c.neg_beta_b, c.beta_b),
+    );
+    let f_b4 = d.d_b[2].mul_add(
+        v45.lo() - u5.lo(),
+        s.k_bearing[2] * dead_zone(p45.lo() - x5.lo(), d.beta_b[2]),
+    );
     let fm1 = F2::splat(f_m.lo());
     let fm2 = F2::splat(f_m.hi());
-    let a12 = (c.a_m1 * fm1 - c.g) + (c.a_m2 * fm2 + c.a_b * f_b);
-    let a4 = d.mu4 * (f_m.hi() - f_b4) - d.g_bar;
+    let a12 = m.f2(c.a_b, f_b, m.f2(c.a_m2, fm2, m.f2(c.a_m1, fm1, c.neg_g)));
+    let a4 = d.mu4.mul_add(f_m.hi() - f_b4, -d.g_bar);
     let (a5, a6) = box_accel(f_b, f_b4);
-    let dd = ((F2::from_array(s.te_accel) + c.loads) + c.d_m1 * fm1)
-        + (c.d_m2 * fm2 + c.a_b * f_b)
-        + c.d_b * F2::new(f_b.hi(), f_b4);
+    let gears = m.f2(
+        c.d_m2,
+        fm2,
+        m.f2(c.d_m1, fm1, F2::from_array(s.te_accel) + c.loads),
+    );
+    let dd = gears + m.f2(c.d_b, F2::new(f_b.hi(), f_b4), c.a_b * f_b);
     PairAccel {
         a: [dd, a12, F2::new(a4, a5)],
         a6,
     }
 }
 
-/// The classical RK4 step (as [`crate::solver::rk4_classical_step`], operation for operation)
-/// over a right-hand side in pairs; the position slopes are the stage velocities.
+/// The classical RK4 step (as [`crate::solver::rk4_classical_step`], with each y + c k a
+/// multiply-add) over a right-hand side in pairs; the position slopes are the stage velocities.
 #[inline(always)]
-fn pair_rk4_step(
+fn pair_rk4_step<M: MulAdd>(
+    m: M,
     stages: &[Stage; 3],
     h: f64,
     y: &PairState,
@@ -151,10 +167,10 @@ fn pair_rk4_step(
     let h2 = 0.5 * h;
     let hh = F2::splat(h2);
     let stage = |k: &PairState, ka: &PairAccel, hk: F2, hks: f64| PairState {
-        p: std::array::from_fn(|i| y.p[i] + hk * k.v[i]),
-        v: std::array::from_fn(|i| y.v[i] + hk * ka.a[i]),
-        x6: y.x6 + hks * k.u6,
-        u6: y.u6 + hks * ka.a6,
+        p: std::array::from_fn(|i| m.f2(hk, k.v[i], y.p[i])),
+        v: std::array::from_fn(|i| m.f2(hk, ka.a[i], y.v[i])),
+        x6: hks.mul_add(k.u6, y.x6),
+        u6: hks.mul_add(ka.a6, y.u6),
     };
     let k1 = accel(&stages[0], y);
     let y2 = stage(y, &k1, hh, h2);
@@ -163,18 +179,19 @@ fn pair_rk4_step(
     let k3 = accel(&stages[1], &y3);
     let y4 = stage(&y3, &k3, F2::splat(h), h);
     let two = F2::splat(2.0);
-    let acc_p: [F2; 3] = std::array::from_fn(|i| y.v[i] + two * (y2.v[i] + y3.v[i]));
-    let acc_v: [F2; 3] = std::array::from_fn(|i| k1.a[i] + two * (k2.a[i] + k3.a[i]));
-    let acc_x6 = y.u6 + 2.0 * (y2.u6 + y3.u6);
-    let acc_u6 = k1.a6 + 2.0 * (k2.a6 + k3.a6);
+    // 2 (k2 + k3) + k1: the doubling is exact, so these round as the classical sums do.
+    let acc_p: [F2; 3] = std::array::from_fn(|i| m.f2(two, y2.v[i] + y3.v[i], y.v[i]));
+    let acc_v: [F2; 3] = std::array::from_fn(|i| m.f2(two, k2.a[i] + k3.a[i], k1.a[i]));
+    let acc_x6 = 2.0f64.mul_add(y2.u6 + y3.u6, y.u6);
+    let acc_u6 = 2.0f64.mul_add(k2.a6 + k3.a6, k1.a6);
     let k4 = accel(&stages[2], &y4);
     let h6 = h / 6.0;
     let h6p = F2::splat(h6);
     PairState {
-        p: std::array::from_fn(|i| y.p[i] + h6p * (acc_p[i] + y4.v[i])),
-        v: std::array::from_fn(|i| y.v[i] + h6p * (acc_v[i] + k4.a[i])),
-        x6: y.x6 + h6 * (acc_x6 + y4.u6),
-        u6: y.u6 + h6 * (acc_u6 + k4.a6),
+        p: std::array::from_fn(|i| m.f2(h6p, acc_p[i] + y4.v[i], y.p[i])),
+        v: std::array::from_fn(|i| m.f2(h6p, acc_v[i] + k4.a[i], y.v[i])),
+        x6: h6.mul_add(acc_x6 + y4.u6, y.x6),
+        u6: h6.mul_add(acc_u6 + k4.a6, y.u6),
     }
 }
 
@@ -245,14 +262,28 @@ impl ReducedFlexible {
         &self.d
     }
 
-    /// The flexible-joint reduced model of a physical model.
+    /// The flexible-joint reduced model of a physical model, stepping through the fastest
+    /// [`StepPath`] of this CPU.
     pub fn new(p: &Physical) -> Self {
         let d = Dimensionless::new(p);
         Self {
             exc: Excitation::new(&d),
-            pairs: Pairs::new(&d, true),
+            pairs: Pairs::new(&d),
             d,
+            dispatch: Dispatch::detect(),
         }
+    }
+
+    /// The compiled copy of the fused RK4 step this model runs.
+    pub fn step_path(&self) -> StepPath {
+        self.dispatch.path()
+    }
+
+    /// This model stepping through `path` instead, or `None` if this CPU cannot run it. Every
+    /// path gives the same bits; this is for checking that, and for timing them.
+    pub fn with_step_path(mut self, path: StepPath) -> Option<Self> {
+        self.dispatch = Dispatch::new(path)?;
+        Some(self)
     }
 }
 
@@ -262,14 +293,28 @@ impl ReducedRigid {
         &self.d
     }
 
-    /// The rigid-joint reduced model of a physical model.
+    /// The rigid-joint reduced model of a physical model, stepping through the fastest
+    /// [`StepPath`] of this CPU.
     pub fn new(p: &Physical) -> Self {
         let d = Dimensionless::new(p);
         Self {
             exc: Excitation::new(&d),
-            pairs: Pairs::new(&d, false),
+            pairs: Pairs::new(&d),
             d,
+            dispatch: Dispatch::detect(),
         }
+    }
+
+    /// The compiled copy of the fused RK4 step this model runs.
+    pub fn step_path(&self) -> StepPath {
+        self.dispatch.path()
+    }
+
+    /// This model stepping through `path` instead, or `None` if this CPU cannot run it. Every
+    /// path gives the same bits; this is for checking that, and for timing them.
+    pub fn with_step_path(mut self, path: StepPath) -> Option<Self> {
+        self.dispatch = Dispatch::new(path)?;
+        Some(self)
     }
 }
 
@@ -301,71 +346,11 @@ impl OdeSystem<14> for ReducedFlexible {
         ]
     }
 
-    /// The step in pairs (`pair_rk4_step`, `pair_accel`): the classical step over the same
-    /// equations as [`OdeSystem::rhs`], to a few ulps (see `Pairs` in `model::pair`).
+    /// The fused step in pairs, with multiply-adds rounded once, through this model's
+    /// [`StepPath`] (the sweep and the step compiled together for the CPU).
     #[inline(always)]
-    fn rk4_step(&self, stages: &[Stage; 3], h: f64, y: &mut [f64; 14]) {
-        let (c, d) = (&self.pairs, &self.d);
-        let state = PairState {
-            p: [
-                F2::new(y[0], y[1]),
-                F2::new(y[2], y[3]),
-                F2::new(y[4], y[5]),
-            ],
-            v: [
-                F2::new(y[7], y[8]),
-                F2::new(y[9], y[10]),
-                F2::new(y[11], y[12]),
-            ],
-            x6: y[6],
-            u6: y[13],
-        };
-        // Inlined so that the four stages are one straight-line block (called, each stage's
-        // pairs went through memory).
-        let next = pair_rk4_step(
-            stages,
-            h,
-            &state,
-            #[inline(always)]
-            |s, q| {
-                let (x5, u5) = (q.p[2].hi(), q.v[2].hi());
-                pair_accel(
-                    c,
-                    d,
-                    s,
-                    q,
-                    #[inline(always)]
-                    |f_b, f_b4| {
-                        let f56 = d.kappa56 * (x5 - q.x6) + d.d56 * (u5 - q.u6);
-                        let f_n = d.kappa_n * q.x6 + d.d_n * q.u6;
-                        // μ5 (f_b1 + f_b2 + f_b4 - f56 + f_int) - Ḡ, distributed.
-                        let mb = c.mu_box * f_b;
-                        let a5 = (mb.lo() + mb.hi() + d.mu5 * f_b4)
-                            + (d.mu5 * s.f_interference - d.g_bar - d.mu5 * f56);
-                        let a6 = d.mu6 * (f56 - f_n) - d.g_bar;
-                        (a5, a6)
-                    },
-                )
-            },
-        );
-        let [p0, p1, p2] = next.p;
-        let [v0, v1, v2] = next.v;
-        *y = [
-            p0.lo(),
-            p0.hi(),
-            p1.lo(),
-            p1.hi(),
-            p2.lo(),
-            p2.hi(),
-            next.x6,
-            v0.lo(),
-            v0.hi(),
-            v1.lo(),
-            v1.hi(),
-            v2.lo(),
-            v2.hi(),
-            next.u6,
-        ];
+    fn rk4_step(&self, sweep: &mut PhasorSweep, h: f64, y: &mut [f64; 14]) {
+        self.dispatch.step(self, sweep, h, y);
     }
 
     fn switches(&self, y: &[f64; 14], out: &mut [f64; MAX_SWITCHES]) -> usize {
@@ -399,10 +384,95 @@ impl OdeSystem<12> for ReducedRigid {
         ]
     }
 
+    /// The fused step in pairs, with multiply-adds rounded once, through this model's
+    /// [`StepPath`] (the sweep and the step compiled together for the CPU).
+    #[inline(always)]
+    fn rk4_step(&self, sweep: &mut PhasorSweep, h: f64, y: &mut [f64; 12]) {
+        self.dispatch.step(self, sweep, h, y);
+    }
+
+    fn switches(&self, y: &[f64; 12], out: &mut [f64; MAX_SWITCHES]) -> usize {
+        gap_switches(&self.d, [y[0], y[1], y[2], y[3], y[4], y[5]], out)
+    }
+}
+
+impl FusedStep<14> for ReducedFlexible {
+    /// The step in pairs (`pair_rk4_step`, `pair_accel`): the classical step over the same
+    /// equations as [`OdeSystem::rhs`], to a few ulps (see `Pairs`).
+    #[inline(always)]
+    fn fused_step<M: MulAdd>(&self, m: M, sweep: &mut PhasorSweep, h: f64, y: &mut [f64; 14]) {
+        let stages = sweep.next_step();
+        let (c, d) = (&self.pairs, &self.d);
+        let state = PairState {
+            p: [
+                F2::new(y[0], y[1]),
+                F2::new(y[2], y[3]),
+                F2::new(y[4], y[5]),
+            ],
+            v: [
+                F2::new(y[7], y[8]),
+                F2::new(y[9], y[10]),
+                F2::new(y[11], y[12]),
+            ],
+            x6: y[6],
+            u6: y[13],
+        };
+        // Inlined so that the four stages are one straight-line block (called, each stage's
+        // pairs went through memory).
+        let next = pair_rk4_step(
+            m,
+            &stages,
+            h,
+            &state,
+            #[inline(always)]
+            |s, q| {
+                let (x5, u5) = (q.p[2].hi(), q.v[2].hi());
+                pair_accel(
+                    m,
+                    c,
+                    d,
+                    s,
+                    q,
+                    #[inline(always)]
+                    |f_b, f_b4| {
+                        let f56 = d.d56.mul_add(u5 - q.u6, d.kappa56 * (x5 - q.x6));
+                        let f_n = d.d_n.mul_add(q.u6, d.kappa_n * q.x6);
+                        // μ5 (f_b1 + f_b2 + f_b4 - f56 + f_int) - Ḡ, the bearing forces last.
+                        let rest = d.mu5.mul_add(s.f_interference - f56, -d.g_bar);
+                        let a5 = d.mu5.mul_add((f_b.lo() + f_b.hi()) + f_b4, rest);
+                        let a6 = d.mu6.mul_add(f56 - f_n, -d.g_bar);
+                        (a5, a6)
+                    },
+                )
+            },
+        );
+        let [p0, p1, p2] = next.p;
+        let [v0, v1, v2] = next.v;
+        *y = [
+            p0.lo(),
+            p0.hi(),
+            p1.lo(),
+            p1.hi(),
+            p2.lo(),
+            p2.hi(),
+            next.x6,
+            v0.lo(),
+            v0.hi(),
+            v1.lo(),
+            v1.hi(),
+            v2.lo(),
+            v2.hi(),
+            next.u6,
+        ];
+    }
+}
+
+impl FusedStep<12> for ReducedRigid {
     /// The step in pairs (`pair_rk4_step`, `pair_accel`), as for the flexible joint; x̄6 ≡ x̄5
     /// is not a state, so the scalar lanes stay 0 (and unused).
     #[inline(always)]
-    fn rk4_step(&self, stages: &[Stage; 3], h: f64, y: &mut [f64; 12]) {
+    fn fused_step<M: MulAdd>(&self, m: M, sweep: &mut PhasorSweep, h: f64, y: &mut [f64; 12]) {
+        let stages = sweep.next_step();
         let (c, d) = (&self.pairs, &self.d);
         let state = PairState {
             p: [
@@ -421,24 +491,25 @@ impl OdeSystem<12> for ReducedRigid {
         // Inlined so that the four stages are one straight-line block (called, each stage's
         // pairs went through memory).
         let next = pair_rk4_step(
-            stages,
+            m,
+            &stages,
             h,
             &state,
             #[inline(always)]
             |s, q| {
                 let (x5, u5) = (q.p[2].hi(), q.v[2].hi());
                 pair_accel(
+                    m,
                     c,
                     d,
                     s,
                     q,
                     #[inline(always)]
                     |f_b, f_b4| {
-                        let f_n = d.kappa_n * x5 + d.d_n * u5;
-                        // μ56 (f_b1 + f_b2 + f_b4 - f_n + f_int) - Ḡ, distributed.
-                        let mb = c.mu_box * f_b;
-                        let a5 = (mb.lo() + mb.hi() + d.mu56 * f_b4)
-                            + (d.mu56 * s.f_interference - d.g_bar - d.mu56 * f_n);
+                        let f_n = d.d_n.mul_add(u5, d.kappa_n * x5);
+                        // μ56 (f_b1 + f_b2 + f_b4 - f_n + f_int) - Ḡ, the bearing forces last.
+                        let rest = d.mu56.mul_add(s.f_interference - f_n, -d.g_bar);
+                        let a5 = d.mu56.mul_add((f_b.lo() + f_b.hi()) + f_b4, rest);
                         (a5, 0.0)
                     },
                 )
@@ -460,9 +531,5 @@ impl OdeSystem<12> for ReducedRigid {
             v2.lo(),
             v2.hi(),
         ];
-    }
-
-    fn switches(&self, y: &[f64; 12], out: &mut [f64; MAX_SWITCHES]) -> usize {
-        gap_switches(&self.d, [y[0], y[1], y[2], y[3], y[4], y[5]], out)
     }
 }

@@ -1,8 +1,6 @@
 //! Classical fixed-step fourth-order Runge-Kutta in τ (the paper's integrator).
 
-use super::{
-    Integrator, OdeSystem, SolverStats, StageSweep, Stop, check_finite, rk4_classical_step,
-};
+use super::{Integrator, OdeSystem, SolverStats, Stop, check_finite, rk4_classical_step};
 
 /// How the RK4 stepper obtains the time-varying terms.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -60,21 +58,18 @@ impl<'a, const N: usize, S: OdeSystem<N>> Rk4<'a, N, S> {
     /// One step of h, without the divergence check.
     #[inline]
     pub fn step(&mut self) {
-        let [s0, s1, s2] = match self.mode {
-            StageMode::Sweep => self.sweep.next_step(),
+        match self.mode {
+            StageMode::Sweep => self.sys.rk4_step(&mut self.sweep, self.h, &mut self.y),
             StageMode::Exact => {
                 let t = self.tau0 + self.n as f64 * self.h;
                 let t1 = self.tau0 + (self.n + 1) as f64 * self.h;
-                [
+                let stages = [
                     self.sys.stage(t),
                     self.sys.stage(t + 0.5 * self.h),
                     self.sys.stage(t1),
-                ]
+                ];
+                rk4_classical_step(self.sys, &stages, self.h, &mut self.y);
             }
-        };
-        match self.mode {
-            StageMode::Sweep => self.sys.rk4_step(&[s0, s1, s2], self.h, &mut self.y),
-            StageMode::Exact => rk4_classical_step(self.sys, &[s0, s1, s2], self.h, &mut self.y),
         }
         self.n += 1;
     }

@@ -21,17 +21,18 @@ pub trait OdeSystem<const N: usize> {
     /// The right-hand side F at the instant described by `stage`.
     fn rhs(&self, stage: &Self::Stage, y: &[f64; N]) -> [f64; N];
 
-    /// One classical RK4 step of `h` from `y` (in place), given the stage terms at the start,
-    /// the midpoint and the end of the step. The default is the textbook formula over
-    /// [`OdeSystem::rhs`] ([`rk4_classical_step`]); a system may override it with a faster form
-    /// of the same equations, which must agree with the default to rounding (the reduced
-    /// models' fused steps stay within ~2e-14 of it over whole runs).
+    /// One classical RK4 step of `h` from `y` (in place), taking the stage terms at the start,
+    /// the midpoint and the end of the step from `sweep`. The default is the textbook formula
+    /// over [`OdeSystem::rhs`] ([`rk4_classical_step`]); a system may override it with a faster
+    /// form of the same equations, which must agree with the default to rounding (the reduced
+    /// models' fused steps stay within ~4e-14 of it over whole runs). The sweep is part of the
+    /// step so that an override can compile both together, for the CPU at hand.
     #[inline(always)]
-    fn rk4_step(&self, stages: &[Self::Stage; 3], h: f64, y: &mut [f64; N])
+    fn rk4_step(&self, sweep: &mut Self::Sweep, h: f64, y: &mut [f64; N])
     where
         Self: Sized,
     {
-        rk4_classical_step(self, stages, h, y);
+        rk4_classical_step(self, &sweep.next_step(), h, y);
     }
 
     /// Values whose sign changes mark a switch of the right-hand side (contact opening or
