@@ -2,7 +2,8 @@
 # Builds geardyn in release and prints one table of its performance figures:
 #   - ns per RK4 step (flexible 14 states, rigid 12) and the time of a 0.005 s DOPRI5 run, from
 #     the criterion bench `step`; the step also as the fastest of 300 batches (example
-#     `step_timing`), which moves less with the load of a shared machine,
+#     `step_timing`), which moves less with the load of a shared machine, and the compiled copy
+#     of the step this CPU runs (`StepPath`: fma or portable, the same bits),
 #   - simulated seconds per wall second: `simulate` 0.05 s (samples kept for its recording) and
 #     summaries only (RK4 0.5 s, DOPRI5 0.25 s); the wall time of `simulate` 0.01 / 0.05 / 0.25 s,
 #   - size (MB) and time (s) of writing a `compare` recording,
@@ -46,6 +47,7 @@ echo "running the step_timing example..." >&2
 min_ns() { sed -n "s/^RK4 step, $1: \([0-9.]*\) ns.*/\1/p" "$tmp/timing.txt"; }
 flex_min=$(min_ns flexible)
 rigid_min=$(min_ns rigid)
+step_path=$(sed -n 's/^RK4 step, flexible: .*, path \(.*\))$/\1/p' "$tmp/timing.txt")
 
 # Wall time of `simulate` (with its recording) from its own report "... in T s, ..." (to 0.01 s).
 sim_seconds() {
@@ -100,6 +102,7 @@ q64=$(awk -v r="$q2" 'BEGIN { if (r > 0) printf "%.1f", 4096 / r; else print "?"
 row() { printf '| %-56s | %14s |\n' "$1" "$2"; }
 printf '| %-56s | %14s |\n' "figure" "value"
 printf '|%s|%s|\n' "$(printf -- '-%.0s' $(seq 58))" "$(printf -- '-%.0s' $(seq 16))"
+row "fused RK4 step compiled for (StepPath)" "${step_path:-?}"
 row "RK4 step, flexible joint (14 states), criterion [ns]" "$flex_ns"
 row "RK4 step, rigid joint (12 states), criterion [ns]" "$rigid_ns"
 row "RK4 step, flexible, fastest of 300 batches [ns]" "${flex_min:-?}"

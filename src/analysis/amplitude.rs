@@ -48,8 +48,15 @@ impl Accumulator {
         self.n += 1;
         self.sum += d;
         self.sum_sq += d * d;
-        self.min = self.min.min(v);
-        self.max = self.max.max(v);
+        // Compare-selects rather than `f64::min`/`max`, whose NaN rules cost a dozen
+        // instructions per value on every output; the integrators hand over finite states only
+        // (`Stop::Diverged` ends a run first), and for finite values the two agree.
+        if v < self.min {
+            self.min = v;
+        }
+        if v > self.max {
+            self.max = v;
+        }
     }
 
     fn amplitude(&self) -> Amplitude {
@@ -116,7 +123,10 @@ impl RunningSummary {
     /// Adds one output given as δ1, δ2, x1, x2, x4, x5, x6 (m) and the contact states.
     pub fn push_values(&mut self, t_s: f64, v: [f64; 7], contact: &[Contact; 5]) {
         for (p, x) in self.peak.iter_mut().zip(v) {
-            *p = p.max(x.abs());
+            let a = x.abs();
+            if a > *p {
+                *p = a;
+            }
         }
         if t_s < self.window_start_s {
             return;

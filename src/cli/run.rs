@@ -10,8 +10,8 @@ use anyhow::Context;
 
 use geardyn::analysis::{SUMMARY_DOF_NAMES, Summary};
 use geardyn::design::Design;
-use geardyn::dynamics::{Outcome, SimOptions};
-use geardyn::model::ELEMENT_NAMES;
+use geardyn::dynamics::{IntegratorKind, Outcome, SimOptions};
+use geardyn::model::{ELEMENT_NAMES, StepPath};
 use geardyn::output::TextOutput;
 use geardyn::record::{self, Layout, Sink};
 use geardyn::study::{self, Collected, Prepared};
@@ -99,6 +99,15 @@ fn print_summary(name: &str, p: &Prepared, c: &Collected, seconds: f64) {
         seconds,
         p.model().physical.omega_n_rad_s()
     );
+    if cfg!(target_arch = "x86_64")
+        && sim.options().integrator == IntegratorKind::Rk4
+        && StepPath::detected() == StepPath::Portable
+    {
+        println!(
+            "  note: this CPU reports no FMA, so the RK4 steps take the portable path: the same \
+             results, several times slower"
+        );
+    }
     println!(
         "  amplitudes for t >= {:.4} s ({} outputs):",
         s.window_start_s, s.samples
