@@ -797,3 +797,37 @@ fn materials_have_distinct_colours() {
         }
     }
 }
+
+/// A bearing fills its wall and boss, so its mass is the annulus times (wall + boss), and the
+/// lightweight design's thicker composite wall makes every shaft body heavier than the
+/// ordinary one's although their shafts are specified alike.
+#[test]
+fn bearings_span_the_wall_and_boss_so_thicker_walls_make_heavier_shaft_bodies() {
+    let dims = GearTrainDims::default();
+    let (o, l) = (GeometryParams::ordinary(), GeometryParams::lightweight());
+    assert!(l.box_wall_thickness_m > o.box_wall_thickness_m);
+    let (mo, ml) = (
+        build_machine(&dims, &o).unwrap(),
+        build_machine(&dims, &l).unwrap(),
+    );
+    for i in 0..3 {
+        let body = Body::shaft(i);
+        for (p, m) in [(&o, &mo), (&l, &ml)] {
+            let r_out = p.bearing_outer_diameters_m[i] / 2.0;
+            let r_in = p.journal_diameters_m[i] / 2.0;
+            let length = p.box_wall_thickness_m + p.boss_length_m;
+            let analytic = PI * (r_out * r_out - r_in * r_in) * length * p.steel_density_kg_per_m3;
+            for name in ["bearing_front", "bearing_back"] {
+                let mass = m.part(body, name).unwrap().mass_kg();
+                // The polygonal annulus is a little smaller than the circular one.
+                assert!(
+                    (mass / analytic - 1.0).abs() < 0.01,
+                    "{body:?} {name}: {mass} kg against {analytic} kg"
+                );
+            }
+        }
+        let body_mass = |m: &Machine| m.parts_of(body).map(|p| p.mass_kg()).sum::<f64>();
+        let ratio = body_mass(&ml) / body_mass(&mo);
+        assert!(ratio > 1.05 && ratio < 1.08, "{body:?}: {ratio}");
+    }
+}

@@ -3,6 +3,13 @@
 //!
 //! A shaft has its seat diameter under its gear hubs and its journal diameter elsewhere (at the
 //! bearings and where it passes the other stage's plane, to clear that stage's gears).
+//!
+//! Both the shaft and its bearings take their lengths from the box: the shaft ends
+//! `shaft_overhang_m` beyond each boss, and each bearing fills its wall and boss. So a thicker
+//! wall makes the shaft body heavier: the lightweight design's 7 mm composite walls (against
+//! 5 mm cast iron) make its shafts 4 mm longer (+2 %) and its bearings 2 mm longer each
+//! (19 mm against 17 mm, +12 %), 6-7 % more steel per shaft body. The model's masses come from the design file, not from these
+//! parts, so this shows only in the geometry's mass table.
 
 use super::error::GeometryError;
 use super::extrude::{Frame, X, Z, extrude, revolve};
