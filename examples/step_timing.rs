@@ -3,8 +3,8 @@
 //! minimum is the steadiest estimate of the undisturbed cost (criterion's estimate, in
 //! `cargo bench --bench step`, is a mean and moves with the load).
 //!
-//! It times every compiled copy of the fused step this CPU can run (`StepPath`: AVX-512, FMA,
-//! portable; all give the same bits), batch by batch in turn so that they see the same load.
+//! It times every compiled copy of the fused step this CPU can run (`StepPath`: FMA and
+//! portable; both give the same bits), batch by batch in turn so that they see the same load.
 //! The first line per joint is the path a model takes by default.
 //!
 //! Run with `cargo run --release --example step_timing`.

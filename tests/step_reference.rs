@@ -3,8 +3,8 @@
 //! accelerations summed in another order: a few ulps per step), and against a textbook RK4 over
 //! a closure `rhs(τ, y)` with the exact excitation (no phasors); both within 1e-12 of each
 //! component's largest magnitude over the run. (Measured: ~4e-14 over a whole 0.05 s run.)
-//! And the compiled copies of the fused step (`StepPath`: AVX-512, FMA, portable) against each
-//! other, bit for bit.
+//! And the compiled copies of the fused step (`StepPath`: FMA, portable) against each other,
+//! bit for bit.
 mod common;
 use common::*;
 use geardyn::design::{DesignParams, Joint, builtin_names};
@@ -187,9 +187,13 @@ fn assert_same_bits<const N: usize>(name: &str, run: &[[f64; N]], reference: &[[
     }
 }
 
-/// The multiply-adds are rounded once on every path, so the hardware copies (FMA, AVX-512) give
+/// The multiply-adds are rounded once on every path, so the hardware copy (FMA) gives
 /// the bits of the portable one (`f64::mul_add`), over start-up impacts and phasor re-seeds. A
-/// path this CPU lacks is reported and skipped; the portable one runs everywhere.
+/// path this CPU lacks is reported and skipped; the portable one runs everywhere. On a CPU with
+/// FMA the portable copy's `fma` calls run the instruction too (compiler-builtins picks it), so
+/// this checks that both copies do the same operations in the same order; the software `fma` of
+/// a CPU without FMA was checked by hand to give the same trajectories (qemu-x86_64 -cpu
+/// Nehalem, 20 000-step hashes of every case here).
 #[test]
 fn every_step_path_gives_the_same_bits() {
     let available: Vec<StepPath> = StepPath::ALL
@@ -238,4 +242,8 @@ fn models_take_the_detected_path() {
     assert_eq!(m.flexible().step_path(), StepPath::detected());
     assert_eq!(m.rigid().step_path(), StepPath::detected());
     assert!(StepPath::detected().is_available());
+    // The path is how a model steps, not what it is.
+    let portable = m.flexible().with_step_path(StepPath::Portable).expect("always");
+    assert_eq!(portable.step_path(), StepPath::Portable);
+    assert_eq!(portable, m.flexible());
 }

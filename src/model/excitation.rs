@@ -193,9 +193,9 @@ pub struct PhasorSweep {
 
 impl PhasorSweep {
     /// The stages of the next step: at its start, its midpoint and its end.
-    // Kept small (the rare paths are out of line) so that LLVM inlines it, through the
-    // `StageSweep` wrapper, into the RK4 step: called out of line, the three stages went
-    // through memory, 216 bytes stored and reloaded every step.
+    // Kept small (the rare paths are out of line) so that LLVM inlines it into the fused RK4
+    // step (and into its FMA copy): called out of line, the three stages went through memory,
+    // 216 bytes stored and reloaded every step.
     #[inline(always)]
     pub fn next_step(&mut self) -> [Stage; 3] {
         let mid = self.ph.gear.rotated(&self.rot_half.gear);

@@ -4,8 +4,11 @@
 //! (IEEE 754 fusedMultiplyAdd, as [`f64::mul_add`]), each is one instruction on a CPU with FMA,
 //! and the serial chain of a step loses one rounding and one add per link. The single rounding
 //! belongs to the arithmetic, not to the CPU: every [`StepPath`] computes the same operations
-//! in the same order and gives the same bits, on any machine. The paths differ in speed only,
-//! and `tests/step_reference.rs` checks them against each other bit for bit.
+//! in the same order, so a step gives the same bits whichever path runs it. The paths differ in
+//! speed only, and `tests/step_reference.rs` checks them against each other bit for bit (for
+//! finite states; a NaN's payload may differ). Whole runs on different machines can still
+//! differ in the last bits: the excitation's sines and cosines come from the platform's libm,
+//! and glibc picks its own FMA variants of them by CPU.
 //!
 //! The path is chosen once, when a model is built, from the features the CPU reports; the step
 //! is then one call into a copy of the same code compiled for those features.
@@ -13,14 +16,17 @@
 use super::excitation::PhasorSweep;
 use super::pair::F2;
 
-/// Which compiled copy of the fused RK4 step a model runs. All give the same bits.
+/// Which compiled copy of the fused RK4 step a model runs. All give the same bits for the same
+/// state and stage terms.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum StepPath {
-    /// x86-64 with FMA (every Intel core since Haswell, 2013; every AMD core since Piledriver,
-    /// 2012).
+    /// x86-64 with FMA and AVX (every Intel core since Haswell, 2013; every AMD core since
+    /// Piledriver, 2012).
     Fma,
-    /// Anywhere else: [`f64::mul_add`] lane by lane. Native on aarch64; on an x86-64 CPU
-    /// without FMA each one is a call to the C library's `fma` (exact, but slow).
+    /// Anywhere else: [`f64::mul_add`] lane by lane. Native on aarch64; on x86-64 each one is a
+    /// call to the `fma` of Rust's compiler-builtins, which runs the FMA instruction where the
+    /// CPU has it and computes the same correctly rounded result in software where it does not
+    /// (exact, but several times slower).
     Portable,
 }
 
@@ -68,7 +74,7 @@ impl MulAdd for Portable {
 }
 
 /// The FMA instruction on a pair. Only [`Dispatch::new`] makes one, after the CPU has reported
-/// FMA, so holding one is the proof that the instruction exists.
+/// FMA and AVX, so holding one is the proof that the FMA copy of the step can run.
 #[cfg(target_arch = "x86_64")]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Hardware(());
@@ -77,7 +83,7 @@ pub(crate) struct Hardware(());
 impl MulAdd for Hardware {
     #[inline(always)]
     fn f2(self, a: F2, b: F2, c: F2) -> F2 {
-        // SAFETY: a `Hardware` exists only on a CPU with FMA (see `Dispatch::new`).
+        // SAFETY: a `Hardware` exists only on a CPU with FMA and AVX (see `Dispatch::new`).
         unsafe { a.fmadd(b, c) }
     }
 }
@@ -102,15 +108,17 @@ enum Kind {
 impl Dispatch {
     /// The fastest path of this CPU.
     pub(crate) fn detect() -> Self {
-        Dispatch::new(StepPath::detected()).unwrap_or(Dispatch(Kind::Portable))
+        Dispatch::new(StepPath::Fma).unwrap_or(Dispatch(Kind::Portable))
     }
 
     /// `path`, if this CPU can run it.
     pub(crate) fn new(path: StepPath) -> Option<Self> {
         match path {
             #[cfg(target_arch = "x86_64")]
-            StepPath::Fma => std::arch::is_x86_feature_detected!("fma")
-                .then_some(Dispatch(Kind::Fma(Hardware(())))),
+            // Rust's `fma` feature implies `avx`, so the copy may use AVX too: check both.
+            StepPath::Fma => (std::arch::is_x86_feature_detected!("fma")
+                && std::arch::is_x86_feature_detected!("avx"))
+            .then_some(Dispatch(Kind::Fma(Hardware(())))),
             #[cfg(not(target_arch = "x86_64"))]
             StepPath::Fma => None,
             StepPath::Portable => Some(Dispatch(Kind::Portable)),
@@ -137,8 +145,8 @@ impl Dispatch {
         y: &mut [f64; N],
     ) {
         match self.0 {
-            // SAFETY: the `Hardware` in the variant was made after the CPU reported FMA, the
-            // feature the copy is compiled for (`Dispatch::new`).
+            // SAFETY: the `Hardware` in the variant was made after the CPU reported FMA and
+            // AVX, the features the copy is compiled for (`Dispatch::new`).
             #[cfg(target_arch = "x86_64")]
             Kind::Fma(m) => unsafe { step_fma(s, m, sweep, h, y) },
             Kind::Portable => s.fused_step(Portable, sweep, h, y),

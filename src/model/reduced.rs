@@ -11,7 +11,7 @@ use super::{Dimensionless, Physical};
 use crate::solver::{MAX_SWITCHES, OdeSystem};
 
 /// The reduced model with the flexible box-base joint (14 states).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct ReducedFlexible {
     d: Dimensionless,
     exc: Excitation,
@@ -20,7 +20,7 @@ pub struct ReducedFlexible {
 }
 
 /// The reduced model with the rigid box-base joint (12 states).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct ReducedRigid {
     d: Dimensionless,
     exc: Excitation,
@@ -396,6 +396,14 @@ impl OdeSystem<12> for ReducedRigid {
     }
 }
 
+/// Equal when the coefficients are: the step path is not compared, as every path gives the same
+/// bits.
+impl PartialEq for ReducedFlexible {
+    fn eq(&self, other: &Self) -> bool {
+        self.d == other.d && self.exc == other.exc && self.pairs == other.pairs
+    }
+}
+
 impl FusedStep<14> for ReducedFlexible {
     /// The step in pairs (`pair_rk4_step`, `pair_accel`): the classical step over the same
     /// equations as [`OdeSystem::rhs`], to a few ulps (see `Pairs`).
@@ -464,6 +472,14 @@ impl FusedStep<14> for ReducedFlexible {
             v2.hi(),
             next.u6,
         ];
+    }
+}
+
+/// Equal when the coefficients are: the step path is not compared, as every path gives the same
+/// bits.
+impl PartialEq for ReducedRigid {
+    fn eq(&self, other: &Self) -> bool {
+        self.d == other.d && self.exc == other.exc && self.pairs == other.pairs
     }
 }
 
