@@ -243,7 +243,10 @@ fn models_take_the_detected_path() {
     assert_eq!(m.rigid().step_path(), StepPath::detected());
     assert!(StepPath::detected().is_available());
     // The path is how a model steps, not what it is.
-    let portable = m.flexible().with_step_path(StepPath::Portable).expect("always");
+    let portable = m
+        .flexible()
+        .with_step_path(StepPath::Portable)
+        .expect("always");
     assert_eq!(portable.step_path(), StepPath::Portable);
     assert_eq!(portable, m.flexible());
 }
