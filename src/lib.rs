@@ -21,6 +21,7 @@ pub mod demo;
 pub mod design;
 pub mod dynamics;
 pub mod geometry;
+mod math;
 pub mod model;
 pub mod output;
 pub mod record;

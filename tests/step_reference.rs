@@ -7,32 +7,13 @@
 //! bit for bit.
 mod common;
 use common::*;
-use geardyn::design::{DesignParams, Joint, builtin_names};
+use geardyn::design::Joint;
 use geardyn::model::{InitialCondition, Model, StepPath};
 use geardyn::solver::{Integrator, OdeSystem, Rk4, StageSweep, rk4_classical_step};
 
 /// Steps compared: many re-seeds of the phasors (every 64 steps) and, from rest, the start-up
 /// impacts (contacts opening and closing).
 const STEPS: usize = 20_000;
-
-/// The designs checked: every built-in one, and the ordinary one with the interference on (the
-/// Q-map runs) and with all gaps closed.
-fn cases() -> Vec<(String, DesignParams)> {
-    let mut cases: Vec<(String, DesignParams)> = builtin_names()
-        .into_iter()
-        .map(|n| (n.to_string(), params(n)))
-        .collect();
-    let mut p = params("ordinary");
-    p.interference.low_amplitude_n = 100.0;
-    p.interference.low_frequency_rad_s = 1500.0;
-    p.interference.high_amplitude_n = 1000.0;
-    p.interference.high_frequency_rad_s = 15000.0;
-    cases.push(("ordinary with interference".into(), p));
-    let mut p = params("ordinary");
-    gaps_closed(&mut p);
-    cases.push(("ordinary, gaps closed".into(), p));
-    cases
-}
 
 /// The largest difference between two trajectories, per component relative to the largest
 /// magnitude of that component in `reference`; asserts it is at most 1e-12.

@@ -46,7 +46,7 @@ impl BoxResponse {
                 let r = w / wn;
                 let x = (f / self.stiffness_n_per_m)
                     / ((1.0 - r * r).powi(2) + (2.0 * zeta * r).powi(2)).sqrt();
-                (x, (2.0 * zeta * r).atan2(1.0 - r * r))
+                (x, crate::math::atan2(2.0 * zeta * r, 1.0 - r * r))
             })
             .collect()
     }
@@ -56,8 +56,8 @@ impl BoxResponse {
         let mut x = self.constant_force_n / self.stiffness_n_per_m;
         let mut v = 0.0;
         for (&(_, w), (amp, psi)) in self.harmonics.iter().zip(self.amplitude_phase()) {
-            x += amp * (w * t - psi).cos();
-            v -= amp * w * (w * t - psi).sin();
+            x += amp * crate::math::cos(w * t - psi);
+            v -= amp * w * crate::math::sin(w * t - psi);
         }
         (x, v)
     }
@@ -70,7 +70,8 @@ impl BoxResponse {
         let wd = self.omega_d_rad_s();
         let a = self.x0_m - xs0;
         let b = (self.v0_m_per_s - vs0 + zeta * wn * a) / wd;
-        (-zeta * wn * t).exp() * (a * (wd * t).cos() + b * (wd * t).sin())
+        crate::math::exp(-zeta * wn * t)
+            * (a * crate::math::cos(wd * t) + b * crate::math::sin(wd * t))
     }
 
     /// The whole response x(t) = transient + steady.

@@ -222,7 +222,7 @@ impl Projector {
     pub fn new(steps_per_period: usize, periods: usize) -> Self {
         let n = steps_per_period.max(1);
         let (sin, cos) = (0..n)
-            .map(|k| (TAU * k as f64 / n as f64).sin_cos())
+            .map(|k| crate::math::sin_cos(TAU * k as f64 / n as f64))
             .unzip();
         Self {
             sin,
@@ -430,7 +430,7 @@ impl Resonance {
             omega_h_rad_s,
             omega_l_rad_s,
             f_high_n,
-            q: b_s.hypot(b_c) / self.f_low,
+            q: crate::math::hypot(b_s, b_c) / self.f_low,
             b_s,
             b_c,
             dt_tau,

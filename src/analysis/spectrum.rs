@@ -51,7 +51,7 @@ impl Spectrum {
 /// sinusoid on one bin and its two neighbours, and its coherent gain is exactly ½.
 pub fn hann(n: usize) -> Vec<f64> {
     (0..n)
-        .map(|k| 0.5 * (1.0 - (std::f64::consts::TAU * k as f64 / n as f64).cos()))
+        .map(|k| 0.5 * (1.0 - crate::math::cos(std::f64::consts::TAU * k as f64 / n as f64)))
         .collect()
 }
 
@@ -114,10 +114,10 @@ pub fn fourier_component(samples: &[f64], t0_s: f64, dt_s: f64, omega_rad_s: f64
     let (mut c, mut s) = (0.0, 0.0);
     for (k, x) in samples.iter().enumerate() {
         let phase = omega_rad_s * (t0_s + k as f64 * dt_s);
-        c += x * phase.cos();
-        s += x * phase.sin();
+        c += x * crate::math::cos(phase);
+        s += x * crate::math::sin(phase);
     }
     let (a, b) = (2.0 * c / n, 2.0 * s / n);
     // x ≈ a cos ωt + b sin ωt = A cos(ωt − ψ), A = |(a, b)|, ψ = atan2(b, a).
-    (a.hypot(b), b.atan2(a))
+    (crate::math::hypot(a, b), crate::math::atan2(b, a))
 }

@@ -577,7 +577,8 @@ impl PointRun<'_> {
             acc.max = acc.max.max(x);
             for j in 0..2 {
                 let phase = d.omega_mesh[j] * tau;
-                acc.harmonic[j] += Complex::new(phase.cos(), phase.sin()) * x;
+                acc.harmonic[j] +=
+                    Complex::new(crate::math::cos(phase), crate::math::sin(phase)) * x;
             }
             let contacts = [
                 Contact::of(w[0], d.beta_mesh[0]),

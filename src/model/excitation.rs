@@ -56,7 +56,7 @@ impl<const M: usize> Phasors<M> {
             s: [0.0; M],
         };
         for ((s, c), w) in p.s.iter_mut().zip(p.c.iter_mut()).zip(omega) {
-            (*s, *c) = (w * tau).sin_cos();
+            (*s, *c) = crate::math::sin_cos(w * tau);
         }
         p
     }
@@ -99,8 +99,8 @@ impl Excitation {
                 d.e_bar[0] * d.omega_mesh[0] * d.omega_mesh[0],
                 d.e_bar[1] * d.omega_mesh[1] * d.omega_mesh[1],
             ],
-            te_cos_phi: d.phi.map(f64::cos),
-            te_sin_phi: d.phi.map(f64::sin),
+            te_cos_phi: d.phi.map(crate::math::cos),
+            te_sin_phi: d.phi.map(crate::math::sin),
             f_int: d.f_int,
         }
     }

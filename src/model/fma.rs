@@ -6,9 +6,9 @@
 //! belongs to the arithmetic, not to the CPU: every [`StepPath`] computes the same operations
 //! in the same order, so a step gives the same bits whichever path runs it. The paths differ in
 //! speed only, and `tests/step_reference.rs` checks them against each other bit for bit (for
-//! finite states; a NaN's payload may differ). Whole runs on different machines can still
-//! differ in the last bits: the excitation's sines and cosines come from the platform's libm,
-//! and glibc picks its own FMA variants of them by CPU.
+//! finite states; a NaN's payload may differ). With the sines and cosines of `crate::math`
+//! (software, not the platform's), whole runs are the same bits on every machine:
+//! `tests/reproducible.rs`.
 //!
 //! The path is chosen once, when a model is built, from the features the CPU reports; the step
 //! is then one call into a copy of the same code compiled for those features.

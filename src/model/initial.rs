@@ -93,8 +93,8 @@ impl Model {
             InitialCondition::Rest => {
                 // δ = -e(0), δ' = -e'(0); every physical coordinate is zero.
                 for j in 0..2 {
-                    y[j] = -d.e_bar[j] * d.phi[j].cos();
-                    y[7 + j] = d.e_bar[j] * d.omega_mesh[j] * d.phi[j].sin();
+                    y[j] = -d.e_bar[j] * crate::math::cos(d.phi[j]);
+                    y[7 + j] = d.e_bar[j] * d.omega_mesh[j] * crate::math::sin(d.phi[j]);
                 }
             }
             InitialCondition::Static => {

@@ -102,7 +102,9 @@ impl Model {
         let f_n = d.kappa_n * x[4] + d.d_n * v[4];
         let te: [f64; 2] = std::array::from_fn(|j| {
             p.transmission_error_m[j]
-                * (p.mesh_frequency_rad_s[j] * t + p.transmission_error_phase_rad[j]).cos()
+                * crate::math::cos(
+                    p.mesh_frequency_rad_s[j] * t + p.transmission_error_phase_rad[j],
+                )
         });
         // Individual angles from p = r θ differences and the conserved rigid-body coordinate.
         let p1 = y[0] * b - (x[0] - x[1]) * b + te[0];

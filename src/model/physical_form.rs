@@ -55,10 +55,10 @@ impl PhysicalForm {
         let mesh = |j: usize, geo: f64, geo_rate: f64| {
             let w = p.mesh_frequency_rad_s[j];
             let ph = w * t + p.transmission_error_phase_rad[j];
-            let e = p.transmission_error_m[j] * ph.cos();
-            let e_rate = -p.transmission_error_m[j] * w * ph.sin();
-            let k =
-                p.mesh_stiffness_n_per_m[j] * (1.0 + p.mesh_stiffness_variation[j] * (w * t).cos());
+            let e = p.transmission_error_m[j] * crate::math::cos(ph);
+            let e_rate = -p.transmission_error_m[j] * w * crate::math::sin(ph);
+            let k = p.mesh_stiffness_n_per_m[j]
+                * (1.0 + p.mesh_stiffness_variation[j] * crate::math::cos(w * t));
             k * dead_zone(geo - e, p.half_backlash_m[j])
                 + p.mesh_damping_n_s_per_m[j] * (geo_rate - e_rate)
         };
@@ -75,7 +75,8 @@ impl PhysicalForm {
         let bearing = |i: usize, rel: f64, rel_rate: f64| {
             let k = p.bearing_stiffness_n_per_m[i]
                 * (1.0
-                    + p.bearing_stiffness_variation[i] * (p.bearing_frequency_rad_s[i] * t).cos());
+                    + p.bearing_stiffness_variation[i]
+                        * crate::math::cos(p.bearing_frequency_rad_s[i] * t));
             k * dead_zone(rel, p.bearing_half_clearance_m[i])
                 + p.bearing_damping_n_s_per_m[i] * rel_rate
         };
@@ -113,8 +114,8 @@ impl PhysicalForm {
         let g = p.gravity_m_per_s2;
         let [fm1, fm2] = f.mesh_n;
         let [f1, f2, f3] = f.bearing_n;
-        let f_int = p.interference_n[0] * (p.interference_rad_s[0] * t).cos()
-            + p.interference_n[1] * (p.interference_rad_s[1] * t).cos();
+        let f_int = p.interference_n[0] * crate::math::cos(p.interference_rad_s[0] * t)
+            + p.interference_n[1] * crate::math::cos(p.interference_rad_s[1] * t);
         let a_box = match p.joint {
             Joint::Flexible => (f1 + f2 + f3 - f.joint_n + f_int) / p.box_mass_kg - g,
             Joint::Rigid => {

@@ -182,7 +182,7 @@ impl<'a, const N: usize, S: OdeSystem<N>> Dopri5<'a, N, S> {
                 self.h *= 0.2;
                 continue;
             }
-            let fac = (0.9 * err.powf(-0.2)).clamp(0.2, 5.0);
+            let fac = (0.9 * crate::math::pow(err, -0.2)).clamp(0.2, 5.0);
             if err > 1.0 {
                 self.stats.rejected += 1;
                 self.h = h * fac.min(1.0);

@@ -49,3 +49,22 @@ pub fn undamped(p: &mut DesignParams) {
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
+
+/// The designs the step references and the reproducibility check run: every built-in one, and
+/// the ordinary one with the interference on (the Q-map runs) and with all gaps closed.
+pub fn cases() -> Vec<(String, DesignParams)> {
+    let mut cases: Vec<(String, DesignParams)> = geardyn::design::builtin_names()
+        .into_iter()
+        .map(|n| (n.to_string(), params(n)))
+        .collect();
+    let mut p = params("ordinary");
+    p.interference.low_amplitude_n = 100.0;
+    p.interference.low_frequency_rad_s = 1500.0;
+    p.interference.high_amplitude_n = 1000.0;
+    p.interference.high_frequency_rad_s = 15000.0;
+    cases.push(("ordinary with interference".into(), p));
+    let mut p = params("ordinary");
+    gaps_closed(&mut p);
+    cases.push(("ordinary, gaps closed".into(), p));
+    cases
+}
