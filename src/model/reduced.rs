@@ -98,6 +98,38 @@ struct PairState {
     u6: f64,
 }
 
+impl PairState {
+    /// The pairs of positions q = (δ̄1, δ̄2, x̄1, x̄2, x̄4, x̄5) and velocities v, and x̄6, x̄6'.
+    #[inline(always)]
+    fn new(q: [f64; 6], v: [f64; 6], x6: f64, u6: f64) -> Self {
+        Self {
+            p: [
+                F2::new(q[0], q[1]),
+                F2::new(q[2], q[3]),
+                F2::new(q[4], q[5]),
+            ],
+            v: [
+                F2::new(v[0], v[1]),
+                F2::new(v[2], v[3]),
+                F2::new(v[4], v[5]),
+            ],
+            x6,
+            u6,
+        }
+    }
+
+    /// The positions and velocities of [`PairState::new`] back as arrays.
+    #[inline(always)]
+    fn split(&self) -> ([f64; 6], [f64; 6]) {
+        let [p0, p1, p2] = self.p;
+        let [v0, v1, v2] = self.v;
+        (
+            [p0.lo(), p0.hi(), p1.lo(), p1.hi(), p2.lo(), p2.hi()],
+            [v0.lo(), v0.hi(), v1.lo(), v1.hi(), v2.lo(), v2.hi()],
+        )
+    }
+}
+
 /// The accelerations of a [`PairState`]: (δ̄1'', δ̄2''), (x̄1'', x̄2''), (x̄4'', x̄5''), x̄6''.
 #[derive(Clone, Copy)]
 struct PairAccel {
@@ -193,6 +225,42 @@ fn pair_rk4_step<M: MulAdd>(
         x6: h6.mul_add(acc_x6 + y4.u6, y.x6),
         u6: h6.mul_add(acc_u6 + k4.a6, y.u6),
     }
+}
+
+/// The fused step of either joint: the stage terms from the sweep, then the four stages over
+/// [`pair_accel`], the joint giving the box's accelerations as
+/// `box_accel(stage, state, (f_b1, f_b2), f_b4)` → (x̄5'', x̄6'').
+#[inline(always)]
+fn joint_step<M: MulAdd>(
+    m: M,
+    c: &Pairs,
+    d: &Dimensionless,
+    sweep: &mut PhasorSweep,
+    h: f64,
+    y: &PairState,
+    box_accel: impl Fn(&Stage, &PairState, F2, f64) -> (f64, f64),
+) -> PairState {
+    let stages = sweep.next_step();
+    // Inlined so that the four stages are one straight-line block (called, each stage's pairs
+    // went through memory).
+    pair_rk4_step(
+        m,
+        &stages,
+        h,
+        y,
+        #[inline(always)]
+        |s, q| {
+            pair_accel(
+                m,
+                c,
+                d,
+                s,
+                q,
+                #[inline(always)]
+                |f_b, f_b4| box_accel(s, q, f_b, f_b4),
+            )
+        },
+    )
 }
 
 /// Forces of the gap elements and the shaft accelerations shared by both joints.
@@ -405,72 +473,30 @@ impl PartialEq for ReducedFlexible {
 }
 
 impl FusedStep<14> for ReducedFlexible {
-    /// The step in pairs (`pair_rk4_step`, `pair_accel`): the classical step over the same
-    /// equations as [`OdeSystem::rhs`], to a few ulps (see `Pairs`).
+    /// The step in pairs (`joint_step`): the classical step over the same equations as
+    /// [`OdeSystem::rhs`], to a few ulps (see `Pairs`).
     #[inline(always)]
     fn fused_step<M: MulAdd>(&self, m: M, sweep: &mut PhasorSweep, h: f64, y: &mut [f64; 14]) {
-        let stages = sweep.next_step();
-        let (c, d) = (&self.pairs, &self.d);
-        let state = PairState {
-            p: [
-                F2::new(y[0], y[1]),
-                F2::new(y[2], y[3]),
-                F2::new(y[4], y[5]),
-            ],
-            v: [
-                F2::new(y[7], y[8]),
-                F2::new(y[9], y[10]),
-                F2::new(y[11], y[12]),
-            ],
-            x6: y[6],
-            u6: y[13],
-        };
-        // Inlined so that the four stages are one straight-line block (called, each stage's
-        // pairs went through memory).
-        let next = pair_rk4_step(
-            m,
-            &stages,
-            h,
-            &state,
-            #[inline(always)]
-            |s, q| {
-                let (x5, u5) = (q.p[2].hi(), q.v[2].hi());
-                pair_accel(
-                    m,
-                    c,
-                    d,
-                    s,
-                    q,
-                    #[inline(always)]
-                    |f_b, f_b4| {
-                        let f56 = d.d56.mul_add(u5 - q.u6, d.kappa56 * (x5 - q.x6));
-                        let f_n = d.d_n.mul_add(q.u6, d.kappa_n * q.x6);
-                        // μ5 (f_b1 + f_b2 + f_b4 - f56 + f_int) - Ḡ, the bearing forces last.
-                        let rest = d.mu5.mul_add(s.f_interference - f56, -d.g_bar);
-                        let a5 = d.mu5.mul_add((f_b.lo() + f_b.hi()) + f_b4, rest);
-                        let a6 = d.mu6.mul_add(f56 - f_n, -d.g_bar);
-                        (a5, a6)
-                    },
-                )
-            },
+        let d = &self.d;
+        let state = PairState::new(
+            [y[0], y[1], y[2], y[3], y[4], y[5]],
+            [y[7], y[8], y[9], y[10], y[11], y[12]],
+            y[6],
+            y[13],
         );
-        let [p0, p1, p2] = next.p;
-        let [v0, v1, v2] = next.v;
+        let next = joint_step(m, &self.pairs, d, sweep, h, &state, |s, q, f_b, f_b4| {
+            let (x5, u5) = (q.p[2].hi(), q.v[2].hi());
+            let f56 = d.d56.mul_add(u5 - q.u6, d.kappa56 * (x5 - q.x6));
+            let f_n = d.d_n.mul_add(q.u6, d.kappa_n * q.x6);
+            // μ5 (f_b1 + f_b2 + f_b4 - f56 + f_int) - Ḡ, the bearing forces last.
+            let rest = d.mu5.mul_add(s.f_interference - f56, -d.g_bar);
+            let a5 = d.mu5.mul_add((f_b.lo() + f_b.hi()) + f_b4, rest);
+            let a6 = d.mu6.mul_add(f56 - f_n, -d.g_bar);
+            (a5, a6)
+        });
+        let ([q0, q1, q2, q3, q4, q5], [v0, v1, v2, v3, v4, v5]) = next.split();
         *y = [
-            p0.lo(),
-            p0.hi(),
-            p1.lo(),
-            p1.hi(),
-            p2.lo(),
-            p2.hi(),
-            next.x6,
-            v0.lo(),
-            v0.hi(),
-            v1.lo(),
-            v1.hi(),
-            v2.lo(),
-            v2.hi(),
-            next.u6,
+            q0, q1, q2, q3, q4, q5, next.x6, v0, v1, v2, v3, v4, v5, next.u6,
         ];
     }
 }
@@ -484,68 +510,26 @@ impl PartialEq for ReducedRigid {
 }
 
 impl FusedStep<12> for ReducedRigid {
-    /// The step in pairs (`pair_rk4_step`, `pair_accel`), as for the flexible joint; x̄6 ≡ x̄5
-    /// is not a state, so the scalar lanes stay 0 (and unused).
+    /// The step in pairs (`joint_step`), as for the flexible joint; x̄6 ≡ x̄5 is not a state,
+    /// so the scalar lanes stay 0 (and unused).
     #[inline(always)]
     fn fused_step<M: MulAdd>(&self, m: M, sweep: &mut PhasorSweep, h: f64, y: &mut [f64; 12]) {
-        let stages = sweep.next_step();
-        let (c, d) = (&self.pairs, &self.d);
-        let state = PairState {
-            p: [
-                F2::new(y[0], y[1]),
-                F2::new(y[2], y[3]),
-                F2::new(y[4], y[5]),
-            ],
-            v: [
-                F2::new(y[6], y[7]),
-                F2::new(y[8], y[9]),
-                F2::new(y[10], y[11]),
-            ],
-            x6: 0.0,
-            u6: 0.0,
-        };
-        // Inlined so that the four stages are one straight-line block (called, each stage's
-        // pairs went through memory).
-        let next = pair_rk4_step(
-            m,
-            &stages,
-            h,
-            &state,
-            #[inline(always)]
-            |s, q| {
-                let (x5, u5) = (q.p[2].hi(), q.v[2].hi());
-                pair_accel(
-                    m,
-                    c,
-                    d,
-                    s,
-                    q,
-                    #[inline(always)]
-                    |f_b, f_b4| {
-                        let f_n = d.d_n.mul_add(u5, d.kappa_n * x5);
-                        // μ56 (f_b1 + f_b2 + f_b4 - f_n + f_int) - Ḡ, the bearing forces last.
-                        let rest = d.mu56.mul_add(s.f_interference - f_n, -d.g_bar);
-                        let a5 = d.mu56.mul_add((f_b.lo() + f_b.hi()) + f_b4, rest);
-                        (a5, 0.0)
-                    },
-                )
-            },
+        let d = &self.d;
+        let state = PairState::new(
+            [y[0], y[1], y[2], y[3], y[4], y[5]],
+            [y[6], y[7], y[8], y[9], y[10], y[11]],
+            0.0,
+            0.0,
         );
-        let [p0, p1, p2] = next.p;
-        let [v0, v1, v2] = next.v;
-        *y = [
-            p0.lo(),
-            p0.hi(),
-            p1.lo(),
-            p1.hi(),
-            p2.lo(),
-            p2.hi(),
-            v0.lo(),
-            v0.hi(),
-            v1.lo(),
-            v1.hi(),
-            v2.lo(),
-            v2.hi(),
-        ];
+        let next = joint_step(m, &self.pairs, d, sweep, h, &state, |s, q, f_b, f_b4| {
+            let (x5, u5) = (q.p[2].hi(), q.v[2].hi());
+            let f_n = d.d_n.mul_add(u5, d.kappa_n * x5);
+            // μ56 (f_b1 + f_b2 + f_b4 - f_n + f_int) - Ḡ, the bearing forces last.
+            let rest = d.mu56.mul_add(s.f_interference - f_n, -d.g_bar);
+            let a5 = d.mu56.mul_add((f_b.lo() + f_b.hi()) + f_b4, rest);
+            (a5, 0.0)
+        });
+        let ([q0, q1, q2, q3, q4, q5], [v0, v1, v2, v3, v4, v5]) = next.split();
+        *y = [q0, q1, q2, q3, q4, q5, v0, v1, v2, v3, v4, v5];
     }
 }
