@@ -313,7 +313,9 @@ pub(super) fn log(
         100.0 * (1.0 - total[1] / total[0])
     );
     md.push_str(
-        "\nThe dynamic model does not use these part masses unless a design asks for \
+        "\nThe shafts weigh more in the lightweight machine: their bearings fill the wall and \
+         boss, and its composite wall is thicker (7 mm against 5 mm).\n\
+         \nThe dynamic model does not use these part masses unless a design asks for \
          `mass_source = \"geometry\"`; the built-in designs use the paper's lumped masses \
          (MODEL.md 7).",
     );
