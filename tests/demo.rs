@@ -82,8 +82,16 @@ fn the_demo_recording_holds_every_chapter_on_one_story_timeline() {
     assert!(docs[4].contains("mode 4"), "{}", docs[4]);
     assert!(docs[0].contains("| **total** |"), "{}", docs[0]);
     // The one negative saving of the mass table (the shafts) comes with its reason.
-    assert!(docs[0].contains("| shafts |") && docs[0].contains("% |"), "{}", docs[0]);
-    assert!(docs[0].contains("their bearings fill the wall"), "{}", docs[0]);
+    assert!(
+        docs[0].contains("| shafts |") && docs[0].contains("% |"),
+        "{}",
+        docs[0]
+    );
+    assert!(
+        docs[0].contains("their bearings fill the wall"),
+        "{}",
+        docs[0]
+    );
 
     // Every chapter has 3D content; all but the last clear it at their end.
     for c in &CHAPTERS {
