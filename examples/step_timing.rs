@@ -5,7 +5,8 @@
 //!
 //! It times every compiled copy of the fused step this CPU can run (`StepPath`: FMA and
 //! portable; both give the same bits), batch by batch in turn so that they see the same load.
-//! The first line per joint is the path a model takes by default.
+//! The first line per joint is the path a model takes by default. Then the flexible step of
+//! `ordinary-geometric`, whose mesh stiffness is a Fourier series of 1, 4, 8 and 16 harmonics.
 //!
 //! Run with `cargo run --release --example step_timing`.
 
@@ -70,5 +71,23 @@ fn main() -> anyhow::Result<()> {
     };
     report("flexible", &min_ns_per_step(&sys_f, y0.0));
     report("rigid", &min_ns_per_step(&sys_r, y0.rigid()));
+    // The computed mesh stiffness: its harmonics advance by the fundamental's phasor, so each
+    // costs a complex multiply per stage time and mesh.
+    let harmonics = [1u32, 4, 8, 16];
+    let geometric: Vec<_> = harmonics
+        .iter()
+        .map(|&h| {
+            let mut p = Design::builtin("ordinary-geometric")?.into_params();
+            p.mesh.stiffness_harmonics = h;
+            Ok(Model::new(&p, Joint::Flexible, None).flexible())
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let ns = min_ns_per_step(&geometric, y0.0);
+    for (h, ns) in harmonics.iter().zip(ns) {
+        println!(
+            "RK4 step, flexible, computed stiffness with {h} harmonics: {ns:.1} ns (path {})",
+            paths[0].name()
+        );
+    }
     Ok(())
 }

@@ -13,7 +13,7 @@
 //!   appear only when complete).
 
 pub use geardyn_core::{
-    analysis, csv, design, engine, error, gear_geometry, model, reference, solver, table,
+    analysis, csv, design, engine, error, gear_geometry, model, reference, solver, stiffness, table,
 };
 pub use geardyn_geometry as geometry;
 pub use geardyn_record as record;

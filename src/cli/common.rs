@@ -122,6 +122,23 @@ pub fn flags(message: &str) -> String {
     out
 }
 
+/// Refuses two outputs on one path (`--csv x --save x`): the second would overwrite the first.
+pub fn distinct_outputs(outputs: &[(&str, &Option<PathBuf>)]) -> Result<(), Failure> {
+    for (i, (flag_a, a)) in outputs.iter().enumerate() {
+        for (flag_b, b) in &outputs[i + 1..] {
+            if let (Some(a), Some(b)) = (a, b)
+                && a == b
+            {
+                return Err(Failure::bad_input(format!(
+                    "`{flag_a}` and `{flag_b}` are both {}: give each output its own path",
+                    a.display()
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// A design by built-in name or path.
 pub fn load(name_or_path: &str) -> Result<Design, Failure> {
     Ok(Design::resolve(name_or_path)?)

@@ -4,9 +4,10 @@ use std::process::ExitCode;
 
 use clap::Subcommand;
 
-use geardyn::design::{BUILTIN, Design, Joint, MassSource};
+use geardyn::design::{Design, Joint, MassSource, StiffnessSource, builtin_names};
 use geardyn::geometry::{PartMasses, build_machine, composite_saving, lumped_masses};
 use geardyn::model::{Model, natural_frequencies_rad_s};
+use geardyn::stiffness::MeshStiffness;
 use geardyn::table::{Column, Table};
 
 use super::common::{self, CliResult, Doing, Failure};
@@ -38,10 +39,10 @@ pub fn run(cmd: DesignsCommand) -> CliResult {
                 Column::text("joint", "joint"),
                 Column::text("description", "description"),
             ]);
-            for (name, _) in BUILTIN {
-                let d = Design::builtin(name)?;
+            for name in builtin_names() {
+                let d = Design::builtin(&name)?;
                 table.push(vec![
-                    (*name).into(),
+                    name.into(),
                     d.params().joint.as_str().into(),
                     d.params().description.clone().into(),
                 ]);
@@ -65,6 +66,45 @@ pub fn run(cmd: DesignsCommand) -> CliResult {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The mesh stiffness the model uses (mean and first-harmonic ε), and what the geometry gives
+/// beside the design file's law.
+fn print_mesh_stiffness(d: &Design, m: &Model) {
+    let p = d.params();
+    let ph = &m.physical;
+    let used = match p.mesh.stiffness_source {
+        StiffnessSource::Law => {
+            "the law k_m (1 + ε cos ω_e t) (mesh.stiffness_source = \"law\")".to_string()
+        }
+        StiffnessSource::Geometry => format!(
+            "computed from the teeth and bodies, {} harmonics (mesh.stiffness_source = \"geometry\")",
+            p.mesh.stiffness_harmonics
+        ),
+    };
+    println!("  mesh stiffness          {used}");
+    for j in 0..2 {
+        println!(
+            "    stage {}               mean {:.4e} N/m, ε {:.4}",
+            j + 1,
+            ph.mesh_stiffness_n_per_m[j],
+            ph.mesh_stiffness_series[j].first_harmonic_amplitude()
+        );
+    }
+    if p.mesh.stiffness_source == StiffnessSource::Law {
+        let computed = MeshStiffness::of(p);
+        for (j, s) in computed.stages.iter().enumerate() {
+            let f = s.fourier();
+            println!(
+                "    stage {} (geometry)    mean {:.4e} N/m, ε {:.4} (`geardyn mesh-stiffness`; \
+                 the `{}-geometric` variant uses it)",
+                j + 1,
+                f.mean_n_per_m,
+                f.series(1).first_harmonic_amplitude(),
+                p.name
+            );
+        }
+    }
 }
 
 fn show(d: &Design, with_geometry: bool) -> Result<(), Failure> {
@@ -148,6 +188,7 @@ fn show(d: &Design, with_geometry: bool) -> Result<(), Failure> {
         "  mesh frequencies        {:.1}, {:.1} rad/s",
         ph.mesh_frequency_rad_s[0], ph.mesh_frequency_rad_s[1]
     );
+    print_mesh_stiffness(d, &m);
     for joint in [Joint::Flexible, Joint::Rigid] {
         let mj = Model::of(d, joint, &resolver)?;
         let f = natural_frequencies_rad_s(&mj.physical);

@@ -8,6 +8,7 @@ mod common;
 mod compare;
 mod demo;
 mod designs;
+mod mesh_stiffness;
 mod modes;
 mod simulate;
 mod study;
@@ -56,6 +57,8 @@ pub enum Command {
     VrCurve(vr_curve::VrCurveArgs),
     /// Natural frequencies and mode shapes of the linearised model, animated in 3D.
     Modes(modes::ModesArgs),
+    /// Mesh stiffness from the teeth and gear bodies over one mesh period, against the law.
+    MeshStiffness(mesh_stiffness::MeshStiffnessArgs),
 }
 
 /// Parses the arguments, runs the command and turns a failure into its message and exit code.
@@ -72,6 +75,7 @@ pub fn main() -> ExitCode {
         Command::VrMap(a) => vr_map::run(a),
         Command::VrCurve(a) => vr_curve::run(a),
         Command::Modes(a) => modes::run(a),
+        Command::MeshStiffness(a) => mesh_stiffness::run(a),
         Command::Demo(a) => demo::run(a),
     };
     result.unwrap_or_else(common::Failure::report)

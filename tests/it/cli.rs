@@ -743,7 +743,8 @@ fn bad_options_exit_2() {
     assert_exit(&run, 2, "--design nosuch");
     assert_has(
         &run.stderr,
-        "no design `nosuch`: not a built-in design (ordinary, composite-gears, lightweight)",
+        "no design `nosuch`: not a built-in design (ordinary, composite-gears, lightweight, \
+         ordinary-geometric, composite-gears-geometric, lightweight-geometric)",
         "unknown design",
     );
     let run = geardyn_in(

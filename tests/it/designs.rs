@@ -3,7 +3,9 @@
 //! simulation under valid perturbations and of the dead zone.
 
 use geardyn::design::GeometryError;
-use geardyn::design::{Design, DesignError, DesignParams, Location, Warning, builtin_names};
+use geardyn::design::{
+    Design, DesignError, DesignParams, Location, StiffnessSource, Warning, builtin_names,
+};
 use geardyn::engine::{IntegratorKind, SimOptions};
 use geardyn::model::dead_zone;
 use geardyn::prepare::Prepared;
@@ -95,19 +97,41 @@ fn short_options() -> SimOptions {
 fn every_builtin_design_loads_and_validates() {
     assert_eq!(
         builtin_names(),
-        ["ordinary", "composite-gears", "lightweight"]
+        [
+            "ordinary",
+            "composite-gears",
+            "lightweight",
+            "ordinary-geometric",
+            "composite-gears-geometric",
+            "lightweight-geometric"
+        ]
     );
     for name in builtin_names() {
+        let name = name.as_str();
         let d = Design::builtin(name).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(d.name(), name, "the name key matches the built-in name");
         assert!(d.origin.contains(name), "origin `{}` names it", d.origin);
-        let path = format!("{}/assets/designs/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-        let from_file = Design::from_file(std::path::Path::new(&path)).expect("file loads");
+        // A geometric variant is its design file with the stiffness source switched.
+        let (file, geometric) = match name.strip_suffix("-geometric") {
+            Some(base) => (base, true),
+            None => (name, false),
+        };
+        let path = format!("{}/assets/designs/{file}.toml", env!("CARGO_MANIFEST_DIR"));
+        let mut from_file = Design::from_file(std::path::Path::new(&path))
+            .expect("file loads")
+            .into_params();
         assert_eq!(
-            from_file.params(),
-            d.params(),
-            "{name}: file and built-in agree"
+            d.params().mesh.stiffness_source,
+            if geometric {
+                StiffnessSource::Geometry
+            } else {
+                StiffnessSource::Law
+            }
         );
+        from_file.mesh.stiffness_source = d.params().mesh.stiffness_source;
+        from_file.name = d.params().name.clone();
+        from_file.description = d.params().description.clone();
+        assert_eq!(&from_file, d.params(), "{name}: file and built-in agree");
         assert_eq!(
             Design::resolve(name).expect("resolves").params(),
             d.params()
@@ -122,6 +146,7 @@ fn every_builtin_design_loads_and_validates() {
 #[test]
 fn toml_output_round_trips_to_identical_params() {
     for name in builtin_names() {
+        let name = name.as_str();
         let d = Design::builtin(name).expect("loads");
         let back = Design::from_toml_str(&d.to_toml(), "round trip").expect("to_toml parses");
         assert_eq!(
@@ -725,11 +750,32 @@ mod warnings {
     }
 
     /// The built-in designs give no warning at the default options, with either joint and
-    /// either integrator (and through `Prepared`, with their 3D parts built).
+    /// either integrator (and through `Prepared`, with their 3D parts built). The geometric
+    /// variants may warn of one thing only, and the ordinary one must: with the computed
+    /// stiffness (3.24e8 N/m against the file's 3e8) the paper's 22 350 rpm puts the stage-1
+    /// mesh frequency within 2 % of the flexible joint's fifth natural frequency.
     #[test]
     fn builtin_designs_at_defaults_give_none() {
+        let mut resonant = Vec::new();
         for name in builtin_names() {
-            let p = Design::builtin(name).expect("loads").into_params();
+            let p = Design::builtin(&name).expect("loads").into_params();
+            if name.ends_with("-geometric") {
+                for joint in [Joint::Flexible, Joint::Rigid] {
+                    let opts = SimOptions {
+                        joint: Some(joint),
+                        ..defaults()
+                    };
+                    let w = warnings_of(&p, opts);
+                    assert!(
+                        keys(&w).iter().all(|k| *k == "load.input_speed_rpm"),
+                        "{name} {joint}: {w:?}"
+                    );
+                    if !w.is_empty() {
+                        resonant.push(format!("{name} {joint}"));
+                    }
+                }
+                continue;
+            }
             for joint in [Joint::Flexible, Joint::Rigid] {
                 for integrator in [IntegratorKind::Rk4, IntegratorKind::Dopri5] {
                     let opts = SimOptions {
@@ -741,10 +787,14 @@ mod warnings {
                     assert!(w.is_empty(), "{name} {joint} {integrator:?}: {w:?}");
                 }
             }
-            let d = Design::builtin(name).expect("loads");
+            let d = Design::builtin(&name).expect("loads");
             let prepared = Prepared::new(&d, defaults()).expect("prepares");
             assert!(warnings(&prepared.simulation).is_empty(), "{name} prepared");
         }
+        assert!(
+            resonant.contains(&"ordinary-geometric flexible".to_string()),
+            "{resonant:?}"
+        );
     }
 
     /// dτ = 0.1 gives 46 steps per period of the fastest mode (Ω = 1.3687): one warning that

@@ -12,6 +12,7 @@ mod demo;
 mod derived;
 mod designs;
 mod examples;
+mod mesh_stiffness;
 mod model_checks;
 mod paper_claims;
 mod recording;

@@ -12,6 +12,8 @@
 //!   geometry the model and the design checks need, without meshes;
 //! - [`design`]: design files (TOML), checked completely when they are loaded, the built-in
 //!   designs;
+//! - [`stiffness`]: the mesh stiffness the teeth and gear bodies of a design have (potential
+//!   energy, fillet foundation, web), over one mesh period and as a Fourier series;
 //! - [`solver`]: fixed-step RK4 and adaptive Dormand-Prince 5(4) with contact events, behind
 //!   one stepping API;
 //! - [`model`]: the lumped model, its reduced dimensionless equations (the fused RK4 step), its
@@ -34,4 +36,5 @@ mod math;
 pub mod model;
 pub mod reference;
 pub mod solver;
+pub mod stiffness;
 pub mod table;

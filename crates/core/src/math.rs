@@ -47,6 +47,30 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     libm::atan2(y, x)
 }
 
+/// tan x.
+#[inline]
+pub(crate) fn tan(x: f64) -> f64 {
+    libm::tan(x)
+}
+
+/// atan x.
+#[inline]
+pub(crate) fn atan(x: f64) -> f64 {
+    libm::atan(x)
+}
+
+/// acos x.
+#[inline]
+pub(crate) fn acos(x: f64) -> f64 {
+    libm::acos(x)
+}
+
+/// ln x.
+#[inline]
+pub(crate) fn ln(x: f64) -> f64 {
+    libm::log(x)
+}
+
 /// sqrt(x² + y²) without overflow.
 #[inline]
 pub(crate) fn hypot(x: f64, y: f64) -> f64 {

@@ -329,7 +329,7 @@ fn meshing_pairs_interleave_at_angle_zero() {
 #[test]
 fn every_mesh_is_closed_outward_and_non_degenerate() {
     for name in builtin_names() {
-        let m = build_machine(&builtin(name)).unwrap();
+        let m = build_machine(&builtin(&name)).unwrap();
         for part in m.parts() {
             check_mesh(&format!("{name}/{}/{}", part.body.name(), part.name), part);
         }

@@ -23,6 +23,7 @@ mod run;
 mod scene;
 mod series;
 mod sink;
+mod stiffness;
 mod vr;
 
 pub use analyses::{
@@ -36,6 +37,7 @@ pub use recording::write_recording;
 pub use run::{Arrangement, MOTION_FRAMES, RecordedRun, auto_magnification};
 pub use series::signal_paths;
 pub use sink::{APP_ID, Sink};
+pub use stiffness::{PHASE_TIMELINE, write_mesh_stiffness};
 pub use vr::{
     F_HIGH_TIMELINE, RecordedQCurve, RecordedQMap, curve_path, map_path, notes_markdown, viridis,
     write_vr_recording,

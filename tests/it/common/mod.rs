@@ -59,10 +59,10 @@ pub fn rel(a: f64, b: f64) -> f64 {
 pub fn cases() -> Vec<(String, DesignParams)> {
     let mut cases: Vec<(String, DesignParams)> = geardyn::design::builtin_names()
         .into_iter()
-        .map(|n| (n.to_string(), params(n)))
+        .map(|n| (n.clone(), params(&n)))
         .collect();
     for n in geardyn::design::builtin_names() {
-        let mut p = params(n);
+        let mut p = params(&n);
         p.gear_train = geardyn::design::GearTrain::Reverted;
         cases.push((format!("{n}, reverted"), p));
     }

@@ -1,10 +1,11 @@
 //! Analyses built on runs of the model: speed sweeps, vibrational resonance, parameter studies,
-//! the analytic box response, spectra, the linear receptance, and the computations behind the
-//! teaching demo.
+//! the analytic box response, spectra, the linear receptance, the computed mesh stiffness's
+//! report, and the computations behind the teaching demo.
 
 mod box_compare;
 mod box_response;
 pub mod demo;
+pub mod mesh_stiffness;
 pub mod receptance;
 pub mod spectrum;
 pub mod study;

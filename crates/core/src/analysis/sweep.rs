@@ -361,6 +361,8 @@ fn run_curve(
     // speed (whole common periods) left them.
     let mut start: Option<Start> = None;
     let mut points = Vec::with_capacity(speeds.len());
+    // The mesh stiffness does not depend on speed: resolved once.
+    let mesh = crate::stiffness::resolve(design.params());
     let mut series = None;
     for (i, &speed_rpm) in speeds.iter().enumerate() {
         let mut params = design.params().clone();
@@ -369,7 +371,8 @@ fn run_curve(
         let d = Design::from_params(params, &origin)
             .map_err(|source| SweepError::Design { speed_rpm, source })?;
         let tau0 = start.map_or(0.0, |s| s.tau);
-        let model = Model::new(d.params(), joint, masses).with_mesh_phase_origin(tau0);
+        let model = Model::with_mesh_stiffness(d.params(), joint, masses, mesh)
+            .with_mesh_phase_origin(tau0);
         // At least the periods asked for, and at least three box decay times.
         let decay_periods = SWEEP_DECAY_TIMES
             * box_decay_time_s(&model.physical)

@@ -360,6 +360,8 @@ impl QCase {
 pub struct VrSetup {
     params: DesignParams,
     masses: Option<LumpedMasses>,
+    /// The mesh stiffness, resolved once for every cell (it does not depend on interference).
+    mesh: [crate::stiffness::StageSeries; 2],
     options: QOptions,
     /// ω_n of the design (rad/s), from a model without interference.
     omega_n_rad_s: f64,
@@ -385,6 +387,10 @@ impl VrSetup {
             omega_n_rad_s: p.omega_n_rad_s(),
             params: params.clone(),
             masses,
+            mesh: std::array::from_fn(|j| crate::stiffness::StageSeries {
+                mean_n_per_m: p.mesh_stiffness_n_per_m[j],
+                series: p.mesh_stiffness_series[j],
+            }),
             options,
             f_low,
         })
@@ -416,7 +422,7 @@ impl VrSetup {
         p.interference.low_frequency_rad_s = omega_l_rad_s;
         p.interference.high_amplitude_n = f_high_n;
         p.interference.high_frequency_rad_s = omega_h_rad_s;
-        Model::new(&p, self.options.joint, self.masses)
+        Model::with_mesh_stiffness(&p, self.options.joint, self.masses, self.mesh)
     }
 
     /// Q with interference at ω_H, ω_L (rad/s) and F_H (N): the options' ensemble of runs.

@@ -70,6 +70,18 @@ pub enum DesignError {
         /// What is wrong (part of this message, not a separate cause).
         problem: Box<super::GeometryError>,
     },
+    /// A key that is optional in general is required by another choice of the design (a
+    /// composite web's elastic constants for the computed mesh stiffness): add it as the
+    /// message says.
+    #[error("{origin}: `{key}` is missing: {fix}")]
+    Missing {
+        /// The file (or built-in design).
+        origin: String,
+        /// The dotted key to add.
+        key: String,
+        /// Why it is needed and what to write.
+        fix: String,
+    },
     /// No built-in design has this name and no file exists at this path:
     /// run `geardyn designs list`, or give a path to a `.toml` file.
     #[error("no design `{0}`: not a built-in design ({1}) and no such file")]

@@ -21,9 +21,23 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ),
 ];
 
-/// The names of the built-in designs.
-pub fn builtin_names() -> Vec<&'static str> {
-    BUILTIN.iter().map(|(n, _)| *n).collect()
+/// What a built-in design's name gains for its variant with the mesh stiffness computed from
+/// its geometry (`ordinary-geometric`): the same design with `mesh.stiffness_source =
+/// "geometry"`, made in code so that the two never drift apart.
+pub const GEOMETRIC_SUFFIX: &str = "-geometric";
+
+/// The names of the built-in designs: the three design files, then their geometric variants.
+pub fn builtin_names() -> Vec<String> {
+    let files = BUILTIN.iter().map(|(n, _)| (*n).to_string());
+    let variants = BUILTIN
+        .iter()
+        .map(|(n, _)| format!("{n}{GEOMETRIC_SUFFIX}"));
+    files.chain(variants).collect()
+}
+
+/// Whether `name` is a built-in design (a file or a geometric variant).
+pub fn is_builtin(name: &str) -> bool {
+    builtin_names().iter().any(|n| n == name)
 }
 
 /// A checked design and where it came from: its parameters are valid (ranges, geometry, layout)
@@ -136,13 +150,35 @@ impl Design {
         }
     }
 
-    /// A built-in design by name.
+    /// A built-in design by name: one of the design files, or its geometric variant.
     pub fn builtin(name: &str) -> Result<Self, DesignError> {
+        let unknown = || DesignError::Unknown(name.to_string(), builtin_names().join(", "));
+        let (base, geometric) = match name.strip_suffix(GEOMETRIC_SUFFIX) {
+            Some(base) => (base, true),
+            None => (name, false),
+        };
         let (_, text) = BUILTIN
             .iter()
-            .find(|(n, _)| *n == name)
-            .ok_or_else(|| DesignError::Unknown(name.to_string(), builtin_names().join(", ")))?;
-        Self::from_toml_str(text, &format!("built-in design `{name}`"))
+            .find(|(n, _)| *n == base)
+            .ok_or_else(unknown)?;
+        let origin = format!("built-in design `{name}`");
+        let design = Self::from_toml_str(text, &origin)?;
+        if !geometric {
+            return Ok(design);
+        }
+        let mut params = design.params.clone();
+        params.name = name.to_string();
+        params.description = format!(
+            "{}; mesh stiffness computed from the teeth and gear bodies",
+            params.description
+        );
+        params.mesh.stiffness_source = super::StiffnessSource::Geometry;
+        check(&params, &origin)?;
+        Ok(Self {
+            origin,
+            params,
+            locations: design.locations,
+        })
     }
 
     /// A design file.
@@ -156,7 +192,7 @@ impl Design {
 
     /// A built-in name, or else a path to a file.
     pub fn resolve(name_or_path: &str) -> Result<Self, DesignError> {
-        if BUILTIN.iter().any(|(n, _)| *n == name_or_path) {
+        if is_builtin(name_or_path) {
             return Self::builtin(name_or_path);
         }
         let path = Path::new(name_or_path);
@@ -172,14 +208,7 @@ impl Design {
     /// The dimensions and layout of the design's gear train: the one place they are read from
     /// the design.
     pub fn gear_train_dims(&self) -> crate::gear_geometry::GearTrainDims {
-        let g = &self.params.gears;
-        crate::gear_geometry::GearTrainDims {
-            teeth: g.teeth,
-            module_m: g.module_m,
-            face_width_m: g.face_width_m,
-            pressure_angle_deg: g.pressure_angle_deg,
-            gear_train: self.params.gear_train,
-        }
+        self.params.gear_train_dims()
     }
 
     /// The design's name.
@@ -220,21 +249,68 @@ fn describe_toml_error(text: &str, e: &toml::de::Error) -> String {
 /// the gear train's layout) buildable. A geometry error names its key, for its line and column.
 fn check(params: &DesignParams, origin: &str) -> Result<(), DesignError> {
     super::validate::validate(params, origin)?;
-    let g = &params.gears;
-    let dims = crate::gear_geometry::GearTrainDims {
-        teeth: g.teeth,
-        module_m: g.module_m,
-        face_width_m: g.face_width_m,
-        pressure_angle_deg: g.pressure_angle_deg,
-        gear_train: params.gear_train,
+    let dims = params.gear_train_dims();
+    let geometry = |problem: super::GeometryError| DesignError::Geometry {
+        origin: origin.to_string(),
+        location: None,
+        key: problem.key(),
+        problem: Box::new(problem),
     };
-    params
-        .geometry
-        .validate(&dims)
-        .map_err(|problem| DesignError::Geometry {
-            origin: origin.to_string(),
-            location: None,
-            key: problem.key(),
-            problem: Box::new(problem),
-        })
+    params.geometry.validate(&dims).map_err(geometry)?;
+    if params.mesh.stiffness_source == super::StiffnessSource::Geometry {
+        check_stiffness_inputs(params, &dims, origin).map_err(|e| match e {
+            Ok(missing) => missing,
+            Err(problem) => geometry(problem),
+        })?;
+    }
+    Ok(())
+}
+
+/// What the computed mesh stiffness needs beyond a buildable geometry: the composite web's
+/// elastic constants when the webs are composite, and more than one tooth pair in contact at
+/// some time (a contact ratio above 1) on both stages, or the mesh would carry no load between
+/// pairs.
+fn check_stiffness_inputs(
+    params: &DesignParams,
+    dims: &crate::gear_geometry::GearTrainDims,
+    origin: &str,
+) -> Result<(), Result<DesignError, super::GeometryError>> {
+    let g = &params.geometry;
+    if g.gear_construction == super::GearConstruction::Composite {
+        for (key, absent, example) in [
+            (
+                "geometry.composite_youngs_modulus_pa",
+                g.composite_youngs_modulus_pa.is_none(),
+                "composite_youngs_modulus_pa = 45.0e9",
+            ),
+            (
+                "geometry.composite_poisson_ratio",
+                g.composite_poisson_ratio.is_none(),
+                "composite_poisson_ratio = 0.3",
+            ),
+        ] {
+            if absent {
+                return Err(Ok(DesignError::Missing {
+                    origin: origin.to_string(),
+                    key: key.to_string(),
+                    fix: format!(
+                        "the computed mesh stiffness (mesh.stiffness_source = \"geometry\") \
+                         needs the composite web's in-plane elastic constants: add `{example}` \
+                         (your material's measured value) to the [geometry] table, or use \
+                         mesh.stiffness_source = \"law\""
+                    ),
+                }));
+            }
+        }
+    }
+    for stage in 0..2 {
+        let ratio = crate::gear_geometry::LineOfAction::of_stage(dims, stage).contact_ratio();
+        if ratio.is_nan() || ratio <= 1.0 {
+            return Err(Err(super::GeometryError::ContactRatioBelowOne {
+                stage_number: stage + 1,
+                contact_ratio: ratio,
+            }));
+        }
+    }
+    Ok(())
 }

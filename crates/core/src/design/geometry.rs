@@ -207,9 +207,32 @@ pub struct GeometryParams {
     pub bolt_head_height_m: f64,
     /// Thickness of the seal ring between box and base (paper part 4).
     pub seal_ring_thickness_m: f64,
+    /// Young's modulus of the steel parts (Pa); default 206 GPa, ISO 6336-1's reference steel.
+    /// Used by the computed mesh stiffness.
+    #[serde(default = "default_steel_youngs_modulus_pa")]
+    pub steel_youngs_modulus_pa: f64,
+    /// Poisson ratio of the steel parts; default 0.3 (ISO 6336-1).
+    #[serde(default = "default_steel_poisson_ratio")]
+    pub steel_poisson_ratio: f64,
+    /// In-plane Young's modulus of the composite webs (Pa); required for a composite
+    /// construction with `mesh.stiffness_source = "geometry"`. The built-in designs give 45 GPa
+    /// (docs/MODEL.md 13 says where that comes from).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub composite_youngs_modulus_pa: Option<f64>,
+    /// In-plane Poisson ratio of the composite webs; required with the modulus.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub composite_poisson_ratio: Option<f64>,
     /// Mesh resolution (optional in the design file).
     #[serde(default)]
     pub resolution: MeshResolution,
+}
+
+fn default_steel_youngs_modulus_pa() -> f64 {
+    206.0e9
+}
+
+fn default_steel_poisson_ratio() -> f64 {
+    0.3
 }
 
 impl GeometryParams {
@@ -361,6 +384,24 @@ impl GeometryParams {
         ];
         for &(field, value) in scalar_fields {
             positive(field, value)?;
+        }
+        in_range(
+            "geometry.steel_youngs_modulus_pa",
+            self.steel_youngs_modulus_pa,
+            1e9,
+            1e12,
+        )?;
+        in_range(
+            "geometry.steel_poisson_ratio",
+            self.steel_poisson_ratio,
+            0.0,
+            0.49,
+        )?;
+        if let Some(e) = self.composite_youngs_modulus_pa {
+            in_range("geometry.composite_youngs_modulus_pa", e, 1e8, 1e12)?;
+        }
+        if let Some(nu) = self.composite_poisson_ratio {
+            in_range("geometry.composite_poisson_ratio", nu, 0.0, 0.49)?;
         }
         for i in 0..3 {
             positive(

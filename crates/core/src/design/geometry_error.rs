@@ -77,6 +77,22 @@ pub enum GeometryError {
         tip_thickness_m: f64,
     },
 
+    /// A stage's contact ratio is at most 1: between one pair leaving and the next arriving no
+    /// teeth touch, and the computed mesh stiffness would be zero.
+    ///
+    /// Fix: use more teeth on the stage's gears or a smaller pressure angle.
+    #[error(
+        "stage {stage_number}: the contact ratio is {contact_ratio:.3}, at most 1, so no teeth \
+         would carry the load between pairs; give the stage more teeth (gears.teeth) or a \
+         smaller gears.pressure_angle_deg"
+    )]
+    ContactRatioBelowOne {
+        /// Stage 1 or 2.
+        stage_number: usize,
+        /// Its transverse contact ratio.
+        contact_ratio: f64,
+    },
+
     /// The web's outside diameter leaves no steel rim below the root circle.
     ///
     /// The web must end inside the root circle of gear 1 (the other gears keep the same rim depth
@@ -221,6 +237,9 @@ impl GeometryError {
             }
             GeometryError::BossDoesNotFit { .. } => "geometry.boss_wall_thickness_m".to_string(),
             GeometryError::LayoutCollides { .. } => "gear_train".to_string(),
+            GeometryError::ContactRatioBelowOne { stage_number, .. } => {
+                format!("gears.teeth[{}]", 2 * (stage_number - 1))
+            }
         }
     }
 }

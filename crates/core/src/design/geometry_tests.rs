@@ -15,7 +15,7 @@ fn ordinary() -> Design {
 fn builtin_geometry() -> Vec<GeometryParams> {
     crate::design::builtin_names()
         .into_iter()
-        .map(|n| builtin(n).params().geometry.clone())
+        .map(|n| builtin(&n).params().geometry.clone())
         .collect()
 }
 

@@ -14,13 +14,13 @@ mod validate;
 mod warnings;
 
 pub use error::{DesignError, Location};
-pub use file::{BUILTIN, Design, builtin_names};
+pub use file::{BUILTIN, Design, GEOMETRIC_SUFFIX, builtin_names, is_builtin};
 pub use geometry::{
     GearConstruction, GeometryParams, Material, Placement, validate_gear_train, validate_resolution,
 };
 pub use geometry_error::GeometryError;
 pub use params::{
-    Bearings, DesignParams, GearTrain, Gears, Interference, Joint, Load, MassSource, Meshes,
-    PointMass, SpringDamper,
+    Bearings, DEFAULT_STIFFNESS_HARMONICS, DesignParams, GearTrain, Gears, Interference, Joint,
+    Load, MAX_STIFFNESS_HARMONICS, MassSource, Meshes, PointMass, SpringDamper, StiffnessSource,
 };
 pub use warnings::{LocatedWarning, Warning};

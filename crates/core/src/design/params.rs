@@ -54,6 +54,42 @@ pub enum MassSource {
     Geometry,
 }
 
+/// Where the model takes the periodic mesh stiffness of both stages from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum StiffnessSource {
+    /// The one-harmonic law k_m (1 + ε cos ω_e t) with `mesh.stiffness_n_per_m` and
+    /// `mesh.stiffness_variation` (MODEL.md 2).
+    #[default]
+    Law,
+    /// The stiffness the teeth and gear bodies of the `geometry` table have (potential-energy
+    /// method, fillet foundation and web; docs/MODEL.md 13), as a Fourier series of
+    /// `mesh.stiffness_harmonics` harmonics. `stiffness_n_per_m` and `stiffness_variation` then
+    /// only describe the law it is compared with.
+    Geometry,
+}
+
+impl StiffnessSource {
+    /// The name used in design files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            StiffnessSource::Law => "law",
+            StiffnessSource::Geometry => "geometry",
+        }
+    }
+}
+
+/// The default number of harmonics of a computed mesh stiffness (docs/MODEL.md 13: enough
+/// that the series follows the curve between its jumps to about 2 % RMS).
+pub const DEFAULT_STIFFNESS_HARMONICS: u32 = 8;
+
+/// The most harmonics a computed mesh stiffness may use.
+pub const MAX_STIFFNESS_HARMONICS: u32 = 16;
+
+fn default_stiffness_harmonics() -> u32 {
+    DEFAULT_STIFFNESS_HARMONICS
+}
+
 /// One design: a complete parameter set of MODEL.md section 7.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -92,6 +128,21 @@ pub struct DesignParams {
     pub geometry: super::GeometryParams,
 }
 
+impl DesignParams {
+    /// The dimensions and layout of the gear train these parameters give: the one place they
+    /// are read from a design.
+    pub fn gear_train_dims(&self) -> crate::gear_geometry::GearTrainDims {
+        let g = &self.gears;
+        crate::gear_geometry::GearTrainDims {
+            teeth: g.teeth,
+            module_m: g.module_m,
+            face_width_m: g.face_width_m,
+            pressure_angle_deg: g.pressure_angle_deg,
+            gear_train: self.gear_train,
+        }
+    }
+}
+
 /// The four gears: arrays are ordered gear 1, 2, 3, 4.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -115,6 +166,13 @@ pub struct Gears {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Meshes {
+    /// Where the periodic mesh stiffness comes from: `law` (default) or `geometry`.
+    #[serde(default)]
+    pub stiffness_source: StiffnessSource,
+    /// Harmonics of the computed stiffness used by the model with `stiffness_source =
+    /// "geometry"` (1 ..= 16, default 8).
+    #[serde(default = "default_stiffness_harmonics")]
+    pub stiffness_harmonics: u32,
     /// Mean mesh stiffness k_m1, k_m2 (N/m).
     pub stiffness_n_per_m: [f64; 2],
     /// Relative stiffness variation ε1, ε2 (k = k_m (1 + ε cos ω_e t)).

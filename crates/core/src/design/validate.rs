@@ -156,6 +156,14 @@ pub(super) fn validate(p: &DesignParams, origin: &str) -> Result<(), DesignError
         &m.stiffness_variation,
         Checker::fraction,
     )?;
+    if !(1..=super::params::MAX_STIFFNESS_HARMONICS).contains(&m.stiffness_harmonics) {
+        return Err(c.fail(
+            "mesh.stiffness_harmonics",
+            f64::from(m.stiffness_harmonics),
+            "must be a whole number from 1 to 16 (8, the default, follows the computed \
+             stiffness to about 2 % RMS)",
+        ));
+    }
     c.each(
         "mesh.damping_n_s_per_m",
         &m.damping_n_s_per_m,

@@ -24,7 +24,7 @@ pub const ROOT_FILLET_FACTOR: f64 = 0.38;
 
 /// The involute function `tan a - a`.
 pub fn involute_function(angle_rad: f64) -> f64 {
-    angle_rad.tan() - angle_rad
+    crate::math::tan(angle_rad) - angle_rad
 }
 
 /// Profile of one standard spur gear.
@@ -38,19 +38,20 @@ pub struct SpurGearProfile {
     pub pressure_angle_rad: f64,
 }
 
-/// The root fillet of the upper flank of the tooth centred on angle 0 (internal geometry).
-#[derive(Debug, Clone, Copy)]
-struct Fillet {
-    /// Radius where the fillet is tangent to the flank.
-    tangent_radius_m: f64,
-    /// Fillet arc radius.
-    radius_m: f64,
-    /// Fillet arc centre.
-    center: [f64; 2],
-    /// Point of tangency on the flank.
-    flank_point: [f64; 2],
-    /// Point of tangency on the root circle.
-    root_point: [f64; 2],
+/// The root fillet of the upper flank of the tooth centred on angle 0: a circular arc tangent
+/// to the flank and to the root circle. Points are (x, y) with the tooth's centre line along +x.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fillet {
+    /// Radius where the fillet is tangent to the flank (m).
+    pub tangent_radius_m: f64,
+    /// Fillet arc radius (m).
+    pub radius_m: f64,
+    /// Fillet arc centre (m).
+    pub center: [f64; 2],
+    /// Point of tangency on the flank (m).
+    pub flank_point: [f64; 2],
+    /// Point of tangency on the root circle (m).
+    pub root_point: [f64; 2],
 }
 
 impl SpurGearProfile {
@@ -83,7 +84,7 @@ impl SpurGearProfile {
 
     /// Base radius `r cos(alpha)` (m).
     pub fn base_radius_m(&self) -> f64 {
-        self.pitch_radius_m() * self.pressure_angle_rad.cos()
+        self.pitch_radius_m() * crate::math::cos(self.pressure_angle_rad)
     }
 
     /// Root radius `r - 1.25 m` (m).
@@ -110,7 +111,7 @@ impl SpurGearProfile {
         let alpha_r = if radius_m <= rb {
             0.0
         } else {
-            (rb / radius_m).acos()
+            crate::math::acos(rb / radius_m)
         };
         PI / (2.0 * self.z()) + involute_function(self.pressure_angle_rad)
             - involute_function(alpha_r)
@@ -124,20 +125,20 @@ impl SpurGearProfile {
 
     /// Point of the upper flank (the flank at positive angles of the tooth centred on angle 0)
     /// at radius `r`, and the unit normal there pointing into the tooth space.
-    fn flank_point_and_normal(&self, radius_m: f64) -> ([f64; 2], [f64; 2]) {
+    pub fn flank_point_and_normal(&self, radius_m: f64) -> ([f64; 2], [f64; 2]) {
         let theta = self.tooth_half_angle_rad(radius_m);
         let rb = self.base_radius_m();
         let alpha_r = if radius_m <= rb {
             0.0
         } else {
-            (rb / radius_m).acos()
+            crate::math::acos(rb / radius_m)
         };
-        let (s, c) = theta.sin_cos();
+        let (s, c) = crate::math::sin_cos(theta);
         let er = [c, s];
         let et = [-s, c];
         // The involute's normal is tangent to the base circle: it leans by alpha_r from the
         // tangential direction.
-        let (sa, ca) = alpha_r.sin_cos();
+        let (sa, ca) = crate::math::sin_cos(alpha_r);
         (
             [radius_m * er[0], radius_m * er[1]],
             [sa * er[0] + ca * et[0], sa * er[1] + ca * et[1]],
@@ -159,7 +160,9 @@ impl SpurGearProfile {
         Some((rho, [p[0] + rho * n[0], p[1] + rho * n[1]], p))
     }
 
-    fn fillet(&self) -> Fillet {
+    /// The root fillet actually built (smaller than the nominal 0.38 m if the tooth space is too
+    /// narrow for it).
+    pub fn fillet(&self) -> Fillet {
         let rf = self.root_radius_m();
         let ra = self.tip_radius_m();
         let half_pitch = PI / self.z();
@@ -168,7 +171,9 @@ impl SpurGearProfile {
         // circle before the middle of the space (a root land must remain).
         let fits = |rt: f64| -> bool {
             match self.fillet_at(rt) {
-                Some((rho, c, _)) => rho <= target && c[1].atan2(c[0]) <= 0.95 * half_pitch,
+                Some((rho, c, _)) => {
+                    rho <= target && crate::math::atan2(c[1], c[0]) <= 0.95 * half_pitch
+                }
                 None => false,
             }
         };
@@ -216,7 +221,7 @@ impl SpurGearProfile {
     pub fn flank_segments(&self, res: &MeshResolution) -> usize {
         let rb = self.base_radius_m();
         let ra = self.tip_radius_m();
-        let roll = |r: f64| ((r / rb).powi(2) - 1.0).max(0.0).sqrt();
+        let roll = |r: f64| (((r / rb) * (r / rb)) - 1.0).max(0.0).sqrt();
         let t_a = roll(ra);
         let t_lo = roll(self.fillet_tangent_radius_m().max(rb));
         // Sagitta of a chord spanning roll dt at the tip: r_b t_a dt² / 8.
@@ -239,11 +244,11 @@ impl SpurGearProfile {
         let nt = res.tip_segments as usize;
         for k in 0..=nt {
             let a = theta_a * k as f64 / nt as f64;
-            pts.push([ra * a.cos(), ra * a.sin()]);
+            pts.push([ra * crate::math::cos(a), ra * crate::math::sin(a)]);
         }
         // Involute from the tip down, uniform in roll angle t = tan(alpha_r).
         let r_low = fillet.tangent_radius_m.max(rb);
-        let roll = |r: f64| ((r / rb).powi(2) - 1.0).max(0.0).sqrt();
+        let roll = |r: f64| (((r / rb) * (r / rb)) - 1.0).max(0.0).sqrt();
         let (t_a, t_lo) = (roll(ra), roll(r_low));
         let n_inv = self.flank_segments(res);
         for k in 1..=n_inv {
@@ -259,10 +264,14 @@ impl SpurGearProfile {
             pts.push(fillet.flank_point);
         }
         // Fillet arc from the flank to the root circle, the short way round its centre.
-        let a0 = (fillet.flank_point[1] - fillet.center[1])
-            .atan2(fillet.flank_point[0] - fillet.center[0]);
-        let mut a1 = (fillet.root_point[1] - fillet.center[1])
-            .atan2(fillet.root_point[0] - fillet.center[0]);
+        let a0 = crate::math::atan2(
+            fillet.flank_point[1] - fillet.center[1],
+            fillet.flank_point[0] - fillet.center[0],
+        );
+        let mut a1 = crate::math::atan2(
+            fillet.root_point[1] - fillet.center[1],
+            fillet.root_point[0] - fillet.center[0],
+        );
         while a1 - a0 > PI {
             a1 -= 2.0 * PI;
         }
@@ -276,18 +285,18 @@ impl SpurGearProfile {
                 fillet.root_point
             } else {
                 [
-                    fillet.center[0] + fillet.radius_m * a.cos(),
-                    fillet.center[1] + fillet.radius_m * a.sin(),
+                    fillet.center[0] + fillet.radius_m * crate::math::cos(a),
+                    fillet.center[1] + fillet.radius_m * crate::math::sin(a),
                 ]
             });
         }
         // Root land to the middle of the space.
-        let phi_q = fillet.root_point[1].atan2(fillet.root_point[0]);
+        let phi_q = crate::math::atan2(fillet.root_point[1], fillet.root_point[0]);
         let half_pitch = PI / self.z();
         let nr = res.root_segments as usize;
         for k in 1..=nr {
             let a = phi_q + (half_pitch - phi_q) * k as f64 / nr as f64;
-            pts.push([rf * a.cos(), rf * a.sin()]);
+            pts.push([rf * crate::math::cos(a), rf * crate::math::sin(a)]);
         }
         pts
     }
@@ -310,7 +319,7 @@ impl SpurGearProfile {
         let z = self.teeth as usize;
         let mut out = Vec::with_capacity(z * tooth.len());
         for k in 0..z {
-            let (s, c) = (phase_rad + 2.0 * PI * k as f64 / self.z()).sin_cos();
+            let (s, c) = crate::math::sin_cos(phase_rad + 2.0 * PI * k as f64 / self.z());
             out.extend(
                 tooth
                     .iter()

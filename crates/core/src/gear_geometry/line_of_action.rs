@@ -52,7 +52,8 @@ impl LineOfAction {
         let r = [pinion.pitch_radius_m(), wheel.pitch_radius_m()];
         let rb = [pinion.base_radius_m(), wheel.base_radius_m()];
         let ra = [pinion.tip_radius_m(), wheel.tip_radius_m()];
-        let along = |i: usize| (ra[i] * ra[i] - rb[i] * rb[i]).sqrt() - r[i] * alpha.sin();
+        let along =
+            |i: usize| (ra[i] * ra[i] - rb[i] * rb[i]).sqrt() - r[i] * crate::math::sin(alpha);
         Self {
             center_distance_m: r[0] + r[1],
             pressure_angle_rad: alpha,
@@ -61,7 +62,7 @@ impl LineOfAction {
             pinion_teeth: dims.teeth[2 * stage],
             approach_m: along(1),
             recess_m: along(0),
-            base_pitch_m: PI * dims.module_m * alpha.cos(),
+            base_pitch_m: PI * dims.module_m * crate::math::cos(alpha),
             wheel_side: dims.wheel_side(stage),
             pitch_point_rise: dims.pitch_point_rise(stage),
         }
@@ -83,8 +84,8 @@ impl LineOfAction {
     /// canonical frame, so its vertical part has the sense of the pitch point's motion.
     pub fn direction(&self) -> [f64; 2] {
         self.placed([
-            self.pressure_angle_rad.sin(),
-            -self.pressure_angle_rad.cos(),
+            crate::math::sin(self.pressure_angle_rad),
+            -crate::math::cos(self.pressure_angle_rad),
         ])
     }
 
@@ -103,7 +104,7 @@ impl LineOfAction {
     /// Where the line touches the pinion's and the wheel's base circles: its ends.
     pub fn tangent_points_m(&self) -> [[f64; 2]; 2] {
         let a = self.pressure_angle_rad;
-        let (c, s) = (a.cos(), a.sin());
+        let (c, s) = (crate::math::cos(a), crate::math::sin(a));
         let [rb1, rb2] = self.base_radius_m;
         [
             self.placed([rb1 * c, rb1 * s]),
@@ -115,7 +116,7 @@ impl LineOfAction {
     /// tangent points. The backlash is the gap measured along it.
     pub fn back_tangent_points_m(&self) -> [[f64; 2]; 2] {
         let a = self.pressure_angle_rad;
-        let (c, s) = (a.cos(), a.sin());
+        let (c, s) = (crate::math::cos(a), crate::math::sin(a));
         let [rb1, rb2] = self.base_radius_m;
         [
             self.placed([rb1 * c, -rb1 * s]),

@@ -6,7 +6,7 @@ mod involute;
 mod line_of_action;
 mod train;
 
-pub use involute::{SpurGearProfile, involute_function};
+pub use involute::{Fillet, SpurGearProfile, involute_function};
 pub use line_of_action::LineOfAction;
 pub use train::{GearTrain, GearTrainDims, MeshResolution};
 

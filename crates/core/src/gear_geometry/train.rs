@@ -125,7 +125,7 @@ impl GearTrainDims {
     /// `2 / sin²(alpha)` = 17.1 at 20°, would reject the paper's Z = 17 pinion. The outline built
     /// here uses a circular root fillet, so no undercut is drawn either way.
     pub fn min_teeth(&self) -> u32 {
-        let s = self.pressure_angle_deg.to_radians().sin();
+        let s = crate::math::sin(self.pressure_angle_deg.to_radians());
         // Truncation is the rule ("floor"); the value is small and positive after validation.
         (5.0 / 6.0 * 2.0 / (s * s)).floor() as u32
     }

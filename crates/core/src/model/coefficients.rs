@@ -1,6 +1,7 @@
 //! The physical parameters of a design and the dimensionless coefficients of MODEL.md section 4.
 
 use crate::design::{DesignParams, GearTrain, Joint, MassSource};
+use crate::stiffness::{StageSeries, StiffnessSeries};
 
 /// Standard gravity (m/s²).
 pub const STANDARD_GRAVITY_M_PER_S2: f64 = 9.81;
@@ -94,10 +95,12 @@ pub struct Physical {
     pub box_mass_kg: f64,
     /// Base mass m6 (kg), as in `masses`.
     pub base_mass_kg: f64,
-    /// Mean mesh stiffness k_m1, k_m2 (N/m).
+    /// Mean mesh stiffness k_m1, k_m2 (N/m): the design's, or its geometry's
+    /// ([`crate::stiffness::resolve`]).
     pub mesh_stiffness_n_per_m: [f64; 2],
-    /// Mesh stiffness variation ε1, ε2.
-    pub mesh_stiffness_variation: [f64; 2],
+    /// The periodic shape of each mesh stiffness, k_j / k_mj over the mesh phase: the law
+    /// 1 + ε_j cos ψ, or the computed stiffness's Fourier series.
+    pub mesh_stiffness_series: [StiffnessSeries; 2],
     /// Mesh damping c1, c2 (N s/m).
     pub mesh_damping_n_s_per_m: [f64; 2],
     /// Half backlash b1, b2 (m).
@@ -141,8 +144,21 @@ pub struct Physical {
 }
 
 impl Physical {
-    /// The physical model of a design with the given joint and the bodies' masses.
+    /// The physical model of a design with the given joint and the bodies' masses, its mesh
+    /// stiffness resolved from the design ([`crate::stiffness::resolve`]).
     pub fn new(p: &DesignParams, joint: Joint, masses: &LumpedMasses) -> Self {
+        Self::with_mesh_stiffness(p, joint, masses, crate::stiffness::resolve(p))
+    }
+
+    /// As [`Physical::new`] with the mesh stiffness already resolved (by
+    /// [`crate::stiffness::resolve`] of a design with the same gears): what a sweep or a Q map
+    /// does for its many runs.
+    pub fn with_mesh_stiffness(
+        p: &DesignParams,
+        joint: Joint,
+        masses: &LumpedMasses,
+        mesh: [StageSeries; 2],
+    ) -> Self {
         let g = &p.gears;
         let r = g.teeth.map(|z| g.module_m * f64::from(z) / 2.0);
         let input_speed_rad_s = p.load.input_speed_rpm * std::f64::consts::TAU / 60.0;
@@ -156,8 +172,8 @@ impl Physical {
             masses: *masses,
             box_mass_kg: masses.box_mass_kg,
             base_mass_kg: masses.base_mass_kg,
-            mesh_stiffness_n_per_m: p.mesh.stiffness_n_per_m,
-            mesh_stiffness_variation: p.mesh.stiffness_variation,
+            mesh_stiffness_n_per_m: mesh.map(|m| m.mean_n_per_m),
+            mesh_stiffness_series: mesh.map(|m| m.series),
             mesh_damping_n_s_per_m: p.mesh.damping_n_s_per_m,
             half_backlash_m: p.mesh.half_backlash_m,
             transmission_error_m: p.mesh.transmission_error_m,
@@ -277,7 +293,8 @@ pub struct Dimensionless {
     /// Half gaps over b: [β1, β2] (β1 = 1 unless b1 = 0).
     pub beta_mesh: [f64; 2],
     pub beta_b: [f64; 3],
-    pub eps_mesh: [f64; 2],
+    /// The shapes of the mesh stiffnesses (k_j / k_mj over the mesh phase).
+    pub mesh_series: [StiffnessSeries; 2],
     pub eps_b: [f64; 3],
     pub e_bar: [f64; 2],
     pub phi: [f64; 2],
@@ -340,7 +357,7 @@ impl Dimensionless {
             d_n: damping(p.ground_damping_n_s_per_m),
             beta_mesh: p.half_backlash_m.map(|x| x / b),
             beta_b: p.bearing_half_clearance_m.map(|x| x / b),
-            eps_mesh: p.mesh_stiffness_variation,
+            mesh_series: p.mesh_stiffness_series,
             eps_b: p.bearing_stiffness_variation,
             e_bar: p.transmission_error_m.map(|x| x / b),
             phi: p.transmission_error_phase_rad,

@@ -3,6 +3,7 @@
 //! which avoids 21 cosines per RK4 step (the dominant cost of a naive step).
 
 use super::Dimensionless;
+use crate::stiffness::StiffnessSeries;
 
 /// Number of excitation frequencies: Ω_e1, Ω_e2, Ω_15, Ω_25, Ω_45, Ω_L, Ω_H.
 const N_FREQ: usize = 7;
@@ -13,7 +14,8 @@ const RESEED_STEPS: u64 = 64;
 /// The time-dependent coefficients of the reduced equations at one instant τ.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Stage {
-    /// Mesh stiffness factors [1 + ε1 cos Ω_e1 τ, κ2 (1 + ε2 cos Ω_e2 τ)].
+    /// Mesh stiffness factors [S1(Ω_e1 τ), κ2 S2(Ω_e2 τ)], S_j the stiffness shape (1 + ε_j cos
+    /// for the law, a Fourier series for the computed stiffness).
     pub k_mesh: [f64; 2],
     /// Bearing stiffness factors κ_i5 (1 + ε_i5 cos Ω_i5 τ).
     pub k_bearing: [f64; 3],
@@ -30,7 +32,11 @@ pub struct Excitation {
     /// Phase of each term at τ = 0 (rad): all 0 but the meshes' when their phase origin is moved
     /// ([`Excitation::with_mesh_phase_origin`]).
     phase: [f64; N_FREQ],
-    eps_mesh: [f64; 2],
+    /// The first harmonic (a_1, b_1) of each mesh stiffness's shape, kept beside the other
+    /// coefficients of the step; [`Excitation::higher`] holds the rest, if any.
+    mesh_first: [[f64; 2]; 2],
+    /// The whole series, for the higher harmonics; `None` for one-harmonic shapes (the law).
+    higher: Option<Box<[StiffnessSeries; 2]>>,
     kappa_mesh: [f64; 2],
     kappa_b: [f64; 3],
     eps_b: [f64; 3],
@@ -96,7 +102,15 @@ impl Excitation {
                 d.omega_int[1],
             ],
             phase: [0.0; N_FREQ],
-            eps_mesh: d.eps_mesh,
+            mesh_first: d.mesh_series.map(|m| {
+                let (a, b) = m.coefficients(1);
+                [a, b]
+            }),
+            higher: d
+                .mesh_series
+                .iter()
+                .any(|m| m.harmonics() > 1)
+                .then(|| Box::new(d.mesh_series)),
             kappa_mesh: [1.0, d.kappa2],
             kappa_b: d.kappa_b,
             eps_b: d.eps_b,
@@ -147,10 +161,7 @@ impl Excitation {
         let te =
             |j: usize| self.te_amp[j] * (p.c[j] * self.te_cos_phi[j] - p.s[j] * self.te_sin_phi[j]);
         Stage {
-            k_mesh: [
-                self.kappa_mesh[0] * (1.0 + self.eps_mesh[0] * p.c[0]),
-                self.kappa_mesh[1] * (1.0 + self.eps_mesh[1] * p.c[1]),
-            ],
+            k_mesh: self.mesh_factors([p.c[0], p.c[1]], [p.s[0], p.s[1]]),
             k_bearing: [
                 self.kappa_b[0] * (1.0 + self.eps_b[0] * p.c[2]),
                 self.kappa_b[1] * (1.0 + self.eps_b[1] * p.c[3]),
@@ -161,18 +172,35 @@ impl Excitation {
         }
     }
 
+    /// The mesh stiffness factors from the meshes' phasors (cos ψ_j, sin ψ_j): κ_j (1 + (a_1j
+    /// cos ψ_j + b_1j sin ψ_j)), the law's κ_j (1 + ε_j cos ψ_j) to the bit, with the higher
+    /// harmonics of a computed stiffness added out of line (as [`StiffnessSeries::factor`]
+    /// adds them, to the same bits). One branch for both meshes keeps the law's two lanes
+    /// together.
+    #[inline(always)]
+    fn mesh_factors(&self, c: [f64; 2], s: [f64; 2]) -> [f64; 2] {
+        let first: [f64; 2] =
+            std::array::from_fn(|j| self.mesh_first[j][0] * c[j] + self.mesh_first[j][1] * s[j]);
+        match &self.higher {
+            None => std::array::from_fn(|j| self.kappa_mesh[j] * (1.0 + first[j])),
+            Some(series) => std::array::from_fn(|j| {
+                self.kappa_mesh[j] * (1.0 + (first[j] + series[j].higher(c[j], s[j])))
+            }),
+        }
+    }
+
     #[inline(always)]
     fn interference(&self, p: &Phasors<2>) -> f64 {
         self.f_int[0] * p.c[0] + self.f_int[1] * p.c[1]
     }
 
-    /// The mesh stiffness factors [1 + ε1 cos Ω_e1 τ, κ2 (1 + ε2 cos Ω_e2 τ)] at τ, evaluated
-    /// exactly (the same values as [`Excitation::at`]'s, for two cosines instead of seven).
+    /// The mesh stiffness factors [S1(Ω_e1 τ), κ2 S2(Ω_e2 τ)] at τ (S_j the stiffness shape,
+    /// 1 + ε_j cos for the law), evaluated exactly (the same values as [`Excitation::at`]'s,
+    /// for two sines and cosines instead of seven).
     pub fn mesh_stiffness_at(&self, tau: f64) -> [f64; 2] {
-        std::array::from_fn(|j| {
-            let c = crate::math::sin_cos(self.omega[j] * tau + self.phase[j]).1;
-            self.kappa_mesh[j] * (1.0 + self.eps_mesh[j] * c)
-        })
+        let (s0, c0) = crate::math::sin_cos(self.omega[0] * tau + self.phase[0]);
+        let (s1, c1) = crate::math::sin_cos(self.omega[1] * tau + self.phase[1]);
+        self.mesh_factors([c0, c1], [s0, s1])
     }
 
     /// The terms at τ, evaluated exactly.

@@ -40,13 +40,14 @@ impl LinearSystem {
     }
 
     /// The linearisation with every time-varying stiffness at its peak, k_m (1 + ε) for the
-    /// meshes and k_i5m (1 + ε_i5) for the bearings: the stiffest the system gets, which sets
+    /// meshes' law (the series' maximum for a computed stiffness) and k_i5m (1 + ε_i5) for the
+    /// bearings: the stiffest the system gets, which sets
     /// RK4's stability limit (MODEL.md 6: a limit taken at the mean admits unstable steps for
     /// ε ≥ 0.5).
     pub fn at_peak_stiffness(p: &Physical) -> Self {
         Self::with_stiffness_factors(
             p,
-            p.mesh_stiffness_variation.map(|e| 1.0 + e),
+            p.mesh_stiffness_series.map(|s| s.peak_factor()),
             p.bearing_stiffness_variation.map(|e| 1.0 + e),
         )
     }

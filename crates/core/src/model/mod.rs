@@ -58,8 +58,20 @@ impl Model {
     /// `None` takes the parameters' own ([`LumpedMasses::from_file`], whatever `mass_source`
     /// says). Programs that start from a design use [`Model::of`].
     pub fn new(params: &DesignParams, joint: Joint, masses: Option<LumpedMasses>) -> Self {
+        Self::with_mesh_stiffness(params, joint, masses, crate::stiffness::resolve(params))
+    }
+
+    /// As [`Model::new`] with the mesh stiffness already resolved
+    /// ([`crate::stiffness::resolve`] of parameters with the same gears): a sweep or a Q map
+    /// computes it once for all its runs.
+    pub fn with_mesh_stiffness(
+        params: &DesignParams,
+        joint: Joint,
+        masses: Option<LumpedMasses>,
+        mesh: [crate::stiffness::StageSeries; 2],
+    ) -> Self {
         let masses = masses.unwrap_or_else(|| LumpedMasses::from_file(params));
-        let physical = Physical::new(params, joint, &masses);
+        let physical = Physical::with_mesh_stiffness(params, joint, &masses, mesh);
         let dimless = Dimensionless::new(&physical);
         Self {
             excitation: Excitation::new(&dimless),

@@ -58,8 +58,7 @@ impl PhysicalForm {
             let ph = w * t + p.transmission_error_phase_rad[j];
             let e = p.transmission_error_m[j] * crate::math::cos(ph);
             let e_rate = -p.transmission_error_m[j] * w * crate::math::sin(ph);
-            let k = p.mesh_stiffness_n_per_m[j]
-                * (1.0 + p.mesh_stiffness_variation[j] * crate::math::cos(w * t));
+            let k = p.mesh_stiffness_n_per_m[j] * p.mesh_stiffness_series[j].factor_at(w * t);
             k * dead_zone(geo - e, p.half_backlash_m[j])
                 + p.mesh_damping_n_s_per_m[j] * (geo_rate - e_rate)
         };
