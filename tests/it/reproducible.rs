@@ -101,14 +101,14 @@ ordinary-geometric, Rest, flexible: 202e07d2a7020ac0\n\
 ordinary-geometric, Rest, rigid: 022ae40d2c92a173\n\
 ordinary-geometric, Static, flexible: 673df3f06a0c8c1b\n\
 ordinary-geometric, Static, rigid: 6288664602889d6f\n\
-composite-gears-geometric, Rest, flexible: 5e3bf7ddc3a8505d\n\
-composite-gears-geometric, Rest, rigid: 69cfd5d3dde3fbbe\n\
-composite-gears-geometric, Static, flexible: 431d0996ad969162\n\
-composite-gears-geometric, Static, rigid: e30aaacc7eab8d5d\n\
-lightweight-geometric, Rest, flexible: 89f039a3f88d9002\n\
-lightweight-geometric, Rest, rigid: fd11bb4a107614cf\n\
-lightweight-geometric, Static, flexible: dc736d2acbf75ef9\n\
-lightweight-geometric, Static, rigid: 3e9e4cddc60bde35\n\
+composite-gears-geometric, Rest, flexible: fd8a88fd06cd3454\n\
+composite-gears-geometric, Rest, rigid: 39b118d452a7bfa7\n\
+composite-gears-geometric, Static, flexible: bcf3195d6aecc288\n\
+composite-gears-geometric, Static, rigid: 475228e28ab70171\n\
+lightweight-geometric, Rest, flexible: a0aa8e3bb39741fe\n\
+lightweight-geometric, Rest, rigid: b4024a18af0f6c0c\n\
+lightweight-geometric, Static, flexible: 24b9d79581f2a091\n\
+lightweight-geometric, Static, rigid: 74a0b7e33d042b6a\n\
 ordinary, reverted, Rest, flexible: 707d2d4b717f0004\n\
 ordinary, reverted, Rest, rigid: 28efe80639e06618\n\
 ordinary, reverted, Static, flexible: 5193773078441736\n\
@@ -125,14 +125,14 @@ ordinary-geometric, reverted, Rest, flexible: b05d88309ae07e85\n\
 ordinary-geometric, reverted, Rest, rigid: 78cc346c60eec534\n\
 ordinary-geometric, reverted, Static, flexible: 5f3da4e46ea22b76\n\
 ordinary-geometric, reverted, Static, rigid: 8145f43f894c1758\n\
-composite-gears-geometric, reverted, Rest, flexible: 88053780d9faf21b\n\
-composite-gears-geometric, reverted, Rest, rigid: 11111f49edf5f31f\n\
-composite-gears-geometric, reverted, Static, flexible: a91bea046dea4b33\n\
-composite-gears-geometric, reverted, Static, rigid: 5ef74bd953aa0671\n\
-lightweight-geometric, reverted, Rest, flexible: 72ec10d2b3b9cfca\n\
-lightweight-geometric, reverted, Rest, rigid: ded8581c737a87aa\n\
-lightweight-geometric, reverted, Static, flexible: 0dd3737facd1ec36\n\
-lightweight-geometric, reverted, Static, rigid: 632b735c4cd8883d\n\
+composite-gears-geometric, reverted, Rest, flexible: 56b44a7afb80f71b\n\
+composite-gears-geometric, reverted, Rest, rigid: 2e075517fccf91b3\n\
+composite-gears-geometric, reverted, Static, flexible: 39e7461310a63040\n\
+composite-gears-geometric, reverted, Static, rigid: 804433826a216648\n\
+lightweight-geometric, reverted, Rest, flexible: 8ec10a22c6393c7c\n\
+lightweight-geometric, reverted, Rest, rigid: 6b6888d63e43f01f\n\
+lightweight-geometric, reverted, Static, flexible: 74a4e8545589af38\n\
+lightweight-geometric, reverted, Static, rigid: 939196317196748b\n\
 ordinary with interference, Rest, flexible: 35735c9b096adb44\n\
 ordinary with interference, Rest, rigid: 295499124a80acc4\n\
 ordinary with interference, Static, flexible: d43e00f3ebf7c38c\n\
