@@ -1,4 +1,4 @@
-//! `geardyn demo`: the teaching demonstration, six chapters in one recording.
+//! `geardyn demo`: the teaching demonstration, seven chapters in one recording.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -17,7 +17,7 @@ pub struct DemoArgs {
     /// Save the recording here (.rrd); without it a viewer is spawned if `rerun` is on PATH.
     #[arg(long)]
     pub save: Option<PathBuf>,
-    /// Record only this chapter (1-6), e.g. to show one in class.
+    /// Record only this chapter (1-7), e.g. to show one in class.
     #[arg(long)]
     pub chapter: Option<usize>,
 }

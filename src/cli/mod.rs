@@ -34,8 +34,9 @@ pub struct Cli {
 /// The commands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// The teaching demonstration: six chapters (the machine, a mesh cycle, start-up, box and
-    /// base, resonance, ordinary against lightweight) in one recording that plays in order.
+    /// The teaching demonstration: seven chapters (the machine, a mesh cycle, start-up, box and
+    /// base, resonance, ordinary against lightweight, the stiffness composite webs really have)
+    /// in one recording that plays in order.
     Demo(demo::DemoArgs),
     /// List or show designs (built-in or design files).
     #[command(subcommand)]

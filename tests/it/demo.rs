@@ -194,7 +194,7 @@ fn the_demo_recording_holds_every_chapter_on_one_story_timeline() {
     }
 
     // The blueprint: activated, playing the story timeline, with the 3D scene, the close-up,
-    // the chapter text and six plots.
+    // the chapter text and seven plots.
     let bps = file.stores_of(StoreKind::Blueprint);
     assert_eq!(bps.len(), 1);
     assert!(file.activated_blueprints.contains(bps[0].0));
@@ -204,7 +204,7 @@ fn the_demo_recording_holds_every_chapter_on_one_story_timeline() {
         .iter()
         .filter(|e| e.starts_with("/view/") && !e.ends_with("/ViewContents"))
         .count();
-    assert_eq!(views, 9, "{:?}", bp.entities());
+    assert_eq!(views, 10, "{:?}", bp.entities());
     let timelines: Vec<String> = bp
         .chunks_of("/time_panel")
         .flat_map(|c| texts(c, "TimePanelBlueprint:timeline"))
@@ -221,14 +221,14 @@ fn one_chapter_can_be_recorded_alone_and_a_bad_chapter_is_refused() {
     assert!(entities.iter().any(|e| e.starts_with("/scene/ch2/")));
     assert!(!entities.iter().any(|e| e.starts_with("/scene/ch1/")));
     let out = crate::common::cli::command()
-        .args(["demo", "--chapter", "7", "--save"])
+        .args(["demo", "--chapter", "8", "--save"])
         .arg(dir.path().join("x.rrd"))
         .output()
         .expect("geardyn runs");
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("--chapter 7: the demo has chapters 1 to 6"),
+        err.contains("--chapter 8: the demo has chapters 1 to 7"),
         "{err}"
     );
     assert!(!dir.path().join("x.rrd").exists());
@@ -238,6 +238,16 @@ fn one_chapter_can_be_recorded_alone_and_a_bad_chapter_is_refused() {
 #[test]
 fn the_demo_physics_holds() {
     let demo = Demo::compute(&geardyn::model::FileMasses).expect("the demo computes");
+
+    // Chapter 7: the runs use the stiffness their report shows, and the lightweight design's
+    // stage 1 keeps 28 % of the ordinary's (tests/it/mesh_stiffness.rs derives the figure).
+    let real = &demo.real_stiffness;
+    for (d, r) in real.designs.iter().zip(&real.reports) {
+        let used = d.model().physical.mesh_stiffness_n_per_m;
+        assert_eq!(used[0], r.stages[0].mean_n_per_m, "{}", d.design.name());
+    }
+    let kept = real.reports[1].stages[0].mean_n_per_m / real.reports[0].stages[0].mean_n_per_m;
+    assert!((kept - 0.28).abs() < 0.005, "{kept}");
 
     // Chapter 2: in steady running under load the stage-1 teeth never separate; the geometric
     // pair count is 2 for (ε - 1) of the cycle; the model's k1 peaks where double contact is

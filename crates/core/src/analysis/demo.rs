@@ -1,11 +1,13 @@
-//! The runs behind `geardyn demo`: a teaching story in six chapters about what backlash,
+//! The runs behind `geardyn demo`: a teaching story in seven chapters about what backlash,
 //! time-varying mesh stiffness, bearing clearance, resonance and lightweight parts do to a
-//! two-stage reducer. This module only computes (with the same models, solvers and analyses
-//! every other command uses); the recording crate turns the result into a recording, with the
-//! 3D machines the geometry crate builds for the two designs.
+//! two-stage reducer, and what the composite webs' real stiffness changes. This module only
+//! computes (with the same models, solvers and analyses every other command uses); the
+//! recording crate turns the result into a recording, with the 3D machines the geometry crate
+//! builds for the two designs.
 
 use std::sync::atomic::AtomicBool;
 
+use crate::analysis::mesh_stiffness::MeshStiffnessReport;
 use crate::analysis::study::VaryError;
 use crate::analysis::sweep::{Direction, Strobe, SweepCurve, SweepError, SweepOptions, sweep};
 use crate::analysis::{BoxComparison, BoxMass, compare_box_response};
@@ -86,7 +88,26 @@ pub struct Demo {
     pub box_base: BoxComparison,
     /// Chapter 5: the sweep through a natural frequency.
     pub resonance: Resonance,
+    /// Chapter 7: both designs with the mesh stiffness their teeth and bodies really have.
+    pub real_stiffness: RealStiffness,
 }
+
+/// Chapter 7: the ordinary and the lightweight design with their computed mesh stiffness.
+#[derive(Debug, Clone)]
+pub struct RealStiffness {
+    /// The computed stiffness of each (ordinary first), [`STIFFNESS_POINTS`] phases a period.
+    pub reports: [MeshStiffnessReport; 2],
+    /// `ordinary-geometric` and `lightweight-geometric`, simulated for [`RUN_S`] from rest.
+    pub designs: [DemoDesign; 2],
+    /// Their runs.
+    pub runs: [Collected; 2],
+    /// Flexible-joint natural frequencies (rad/s) of `ordinary`, `lightweight` (the law) and
+    /// of their geometric variants, in that order.
+    pub natural_frequencies_rad_s: [Vec<f64>; 4],
+}
+
+/// Phases per mesh period of chapter 7's stiffness curves.
+pub const STIFFNESS_POINTS: usize = 360;
 
 /// One stage-1 mesh period of the ordinary design in steady running.
 #[derive(Debug, Clone)]
@@ -103,6 +124,47 @@ pub struct MeshCycle {
     pub pinion_offset_rad: f64,
     /// Stage-1 half backlash b1 (m).
     pub half_backlash_m: f64,
+}
+
+/// Chapter 7's computations: the two geometric variants' runs, their stiffness and natural
+/// frequencies beside the law's.
+fn real_stiffness(masses: &dyn MassResolver) -> Result<RealStiffness, DemoError> {
+    let names = ["ordinary", "lightweight"];
+    let law: Vec<Design> = names
+        .iter()
+        .map(|n| Design::builtin(n))
+        .collect::<Result<_, _>>()?;
+    let geometric: Vec<Design> = names
+        .iter()
+        .map(|n| Design::builtin(&format!("{n}{}", crate::design::GEOMETRIC_SUFFIX)))
+        .collect::<Result<_, _>>()?;
+    let frequencies = |d: &Design| -> Result<Vec<f64>, DemoError> {
+        let m = Model::of(d, Joint::Flexible, masses)?;
+        Ok(crate::model::natural_frequencies_rad_s(&m.physical))
+    };
+    let never = AtomicBool::new(false);
+    let designs = [
+        DemoDesign::new(geometric[0].clone(), masses)?,
+        DemoDesign::new(geometric[1].clone(), masses)?,
+    ];
+    let run = |d: &DemoDesign| {
+        let sim = &d.simulation;
+        collect(sim, Some(sim.series_stride()), None, &never)
+    };
+    Ok(RealStiffness {
+        reports: [
+            MeshStiffnessReport::of(law[0].params(), STIFFNESS_POINTS),
+            MeshStiffnessReport::of(law[1].params(), STIFFNESS_POINTS),
+        ],
+        runs: [run(&designs[0])?, run(&designs[1])?],
+        natural_frequencies_rad_s: [
+            frequencies(&law[0])?,
+            frequencies(&law[1])?,
+            frequencies(&geometric[0])?,
+            frequencies(&geometric[1])?,
+        ],
+        designs,
+    })
 }
 
 /// A speed sweep through one natural frequency, and that mode.
@@ -173,7 +235,7 @@ demo_error_from!(
 );
 
 impl Demo {
-    /// Runs everything the six chapters show (about 5 s on two cores), the designs' masses
+    /// Runs everything the seven chapters show (about 5 s on two cores), the designs' masses
     /// resolved by `masses`.
     pub fn compute(masses: &dyn MassResolver) -> Result<Self, DemoError> {
         let ordinary = DemoDesign::new(Design::builtin("ordinary")?, masses)?;
@@ -184,7 +246,12 @@ impl Demo {
             collect(sim, Some(sim.series_stride()), None, &never)
         };
         let (runs, (mesh_cycle, (box_base, resonance))) = rayon::join(
-            || -> Result<[Collected; 2], DemoError> { Ok([run(&ordinary)?, run(&lightweight)?]) },
+            || -> Result<([Collected; 2], RealStiffness), DemoError> {
+                Ok((
+                    [run(&ordinary)?, run(&lightweight)?],
+                    real_stiffness(masses)?,
+                ))
+            },
             || {
                 rayon::join(
                     || mesh_cycle(&ordinary.design, masses),
@@ -197,8 +264,10 @@ impl Demo {
                 )
             },
         );
+        let (runs, real_stiffness) = runs?;
         Ok(Self {
-            runs: runs?,
+            runs,
+            real_stiffness,
             mesh_cycle: mesh_cycle?,
             box_base: box_base?,
             resonance: resonance?,

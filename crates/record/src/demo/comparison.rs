@@ -8,38 +8,23 @@ use rerun::RecordingStream;
 use super::machine::{place, side_by_side_m};
 use super::startup::MAGNIFY;
 use super::story::{Chapter, Logged, Story, log_line};
+use crate::RecordError;
 use crate::palette::design_color;
 use crate::scene::Pose;
-use geardyn_core::analysis::demo::RUN_S;
+use geardyn_core::analysis::demo::{DemoDesign, RUN_S};
+use geardyn_core::engine::Collected;
 use geardyn_core::model::Dof;
 
 pub(super) fn log(rec: &RecordingStream, chapter: &Chapter, story: &Story<'_>) -> Logged {
-    let (demo, machines) = (story.demo, &story.machines);
-    let designs = [&demo.ordinary, &demo.lightweight];
-    let offsets = side_by_side_m(machines.both(), 0.15);
-    for (i, ((p, machine), offset)) in designs.iter().zip(machines.both()).zip(offsets).enumerate()
-    {
-        let name = p.design.name();
-        let root = format!("{}/{name}", chapter.scene_root());
-        place(rec, chapter, &root, name, machine, offset, 0.06)?;
-        let samples = &demo.runs[i].samples;
-        let times: Vec<f64> = samples.iter().map(|r| chapter.at(r.t_s / RUN_S)).collect();
-        let nominal = p.model().nominal_speed_rad_s();
-        let sense = machine.placement().gear_rotation_sense;
-        let poses: Vec<Pose> = samples
-            .iter()
-            .map(|r| Pose::of_response(r, &nominal, &sense))
-            .collect();
-        super::story::move_machine(rec, &root, machine, &times, &poses, MAGNIFY)?;
-        log_line(
-            rec,
-            &format!("{}/{name}/x5", chapter.plot_root()),
-            (&format!("{name}: x5 box"), design_color(name, i), false),
-            &times,
-            samples.iter().map(|r| r.x_m[3] * 1e6),
-        )?;
-    }
-
+    let demo = story.demo;
+    side_by_side(
+        rec,
+        chapter,
+        story,
+        [&demo.ordinary, &demo.lightweight],
+        &demo.runs,
+        true,
+    )?;
     let s = [&demo.runs[0].summary, &demo.runs[1].summary];
     let ratio = |k: usize| s[1].dof[k].peak_to_peak / s[0].dof[k].peak_to_peak;
     let smaller = (2..7).filter(|k| ratio(*k) < 1.0).count();
@@ -95,4 +80,44 @@ pub(super) fn log(rec: &RecordingStream, chapter: &Chapter, story: &Story<'_>) -
          --save cmp.rrd`.",
     );
     Ok(md)
+}
+
+/// Both machines side by side, moving through `runs` over the chapter (magnified as in chapter
+/// 3), and with `plot_box` each one's box x5 in the chapter's plot. Chapter 7 shows the
+/// geometric variants the same way.
+pub(super) fn side_by_side(
+    rec: &RecordingStream,
+    chapter: &Chapter,
+    story: &Story<'_>,
+    designs: [&DemoDesign; 2],
+    runs: &[Collected; 2],
+    plot_box: bool,
+) -> Result<(), RecordError> {
+    let machines = &story.machines;
+    let offsets = side_by_side_m(machines.both(), 0.15);
+    for (i, ((p, machine), offset)) in designs.iter().zip(machines.both()).zip(offsets).enumerate()
+    {
+        let name = p.design.name();
+        let root = format!("{}/{name}", chapter.scene_root());
+        place(rec, chapter, &root, name, machine, offset, 0.06)?;
+        let samples = &runs[i].samples;
+        let times: Vec<f64> = samples.iter().map(|r| chapter.at(r.t_s / RUN_S)).collect();
+        let nominal = p.model().nominal_speed_rad_s();
+        let sense = machine.placement().gear_rotation_sense;
+        let poses: Vec<Pose> = samples
+            .iter()
+            .map(|r| Pose::of_response(r, &nominal, &sense))
+            .collect();
+        super::story::move_machine(rec, &root, machine, &times, &poses, MAGNIFY)?;
+        if plot_box {
+            log_line(
+                rec,
+                &format!("{}/{name}/x5", chapter.plot_root()),
+                (&format!("{name}: x5 box"), design_color(name, i), false),
+                &times,
+                samples.iter().map(|r| r.x_m[3] * 1e6),
+            )?;
+        }
+    }
+    Ok(())
 }

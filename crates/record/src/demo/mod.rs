@@ -1,4 +1,4 @@
-//! The recording of `geardyn demo`: six chapters laid end to end on one `story` timeline (seconds
+//! The recording of `geardyn demo`: seven chapters laid end to end on one `story` timeline (seconds
 //! of playback at 1x), so pressing play tells the story in order.
 //!
 //! Each chapter logs its 3D content under `/scene/chN/...` at its start and clears it at its end,
@@ -11,6 +11,7 @@ mod closeup;
 mod comparison;
 mod machine;
 mod mesh_cycle;
+mod real_stiffness;
 mod resonance;
 mod startup;
 mod story;
@@ -58,6 +59,10 @@ fn plots() -> Vec<(String, Vec<String>)> {
         (
             "6 · box x5, ordinary and lightweight [µm]".into(),
             vec!["+ /plots/ch6/**".into()],
+        ),
+        (
+            "7 · stage-1 mesh stiffness over one period, computed and the law [N/m]".into(),
+            vec!["+ /plots/ch7/**".into()],
         ),
     ]
 }
@@ -156,7 +161,7 @@ fn clear_scene(rec: &RecordingStream, chapter: &Chapter) -> Result<(), RecordErr
 }
 
 /// Writes the demo recording of `demo`, drawn with `machines`, to `sink`; `only` restricts it to
-/// one chapter (1..=6).
+/// one chapter (1..=7).
 pub fn write_demo(
     sink: Sink<'_>,
     demo: &Demo,
@@ -189,7 +194,8 @@ pub fn write_demo(
             3 => startup::log(&rec, chapter, &story)?,
             4 => box_base::log(&rec, chapter, &story)?,
             5 => resonance::log(&rec, chapter, &story)?,
-            _ => comparison::log(&rec, chapter, &story)?,
+            6 => comparison::log(&rec, chapter, &story)?,
+            _ => real_stiffness::log(&rec, chapter, &story)?,
         };
         log_chapter_text(&rec, chapter, &markdown)?;
         // Logged rows (meshes, styles, the text) wait in the batcher while columns go straight

@@ -13,7 +13,7 @@ pub const STORY_TIMELINE: &str = "story";
 /// One chapter: its number, title, where it sits on the story timeline and its plots.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Chapter {
-    /// 1..=6.
+    /// 1..=7.
     pub number: usize,
     /// Short title.
     pub title: &'static str,
@@ -45,8 +45,8 @@ impl Chapter {
     }
 }
 
-/// The six chapters, in playing order.
-pub const CHAPTERS: [Chapter; 6] = [
+/// The seven chapters, in playing order.
+pub const CHAPTERS: [Chapter; 7] = [
     Chapter {
         number: 1,
         title: "The machine: ordinary and lightweight",
@@ -81,6 +81,12 @@ pub const CHAPTERS: [Chapter; 6] = [
         number: 6,
         title: "Ordinary against lightweight, side by side",
         start_s: 87.0,
+        length_s: 20.0,
+    },
+    Chapter {
+        number: 7,
+        title: "The stiffness composite webs really have",
+        start_s: 107.0,
         length_s: 20.0,
     },
 ];

@@ -1,0 +1,145 @@
+//! Chapter 7: the ordinary and the lightweight design with the mesh stiffness their teeth and
+//! gear bodies really have, instead of the design files' law: the stiffness over one mesh
+//! period in the plot, both geometric variants running side by side, and what changes in
+//! numbers.
+
+use std::fmt::Write as _;
+
+use rerun::RecordingStream;
+
+use super::comparison::side_by_side;
+use super::story::{Chapter, Logged, Story, log_line};
+use crate::palette::design_color;
+
+pub(super) fn log(rec: &RecordingStream, chapter: &Chapter, story: &Story<'_>) -> Logged {
+    let real = &story.demo.real_stiffness;
+    side_by_side(
+        rec,
+        chapter,
+        story,
+        [&real.designs[0], &real.designs[1]],
+        &real.runs,
+        false,
+    )?;
+    // Stage 1's stiffness over one mesh period, stretched over the chapter.
+    for (i, report) in real.reports.iter().enumerate() {
+        let s = &report.stages[0];
+        let n = s.curve.len() as f64;
+        let times: Vec<f64> = (0..s.curve.len())
+            .map(|k| chapter.at(k as f64 / n))
+            .collect();
+        let name = &report.design;
+        log_line(
+            rec,
+            &format!("{}/{name}/computed", chapter.plot_root()),
+            (
+                &format!("{name}: stage-1 stiffness from its teeth and bodies [N/m]"),
+                design_color(name, i),
+                false,
+            ),
+            &times,
+            s.curve.iter().map(|c| c.stiffness_n_per_m),
+        )?;
+        if i == 0 {
+            log_line(
+                rec,
+                &format!("{}/law", chapter.plot_root()),
+                (
+                    "both design files' law k_m (1 + ε cos ψ) [N/m]",
+                    [150, 150, 150],
+                    false,
+                ),
+                &times,
+                s.law_curve.iter().copied(),
+            )?;
+        }
+    }
+
+    let [o, l] = &real.reports;
+    let w = &real.natural_frequencies_rad_s;
+    let top = |v: &[f64], k: usize| v[v.len() - 1 - k];
+    let sums = [
+        &story.demo.runs[0].summary,
+        &story.demo.runs[1].summary,
+        &real.runs[0].summary,
+        &real.runs[1].summary,
+    ];
+    let mut md = format!(
+        "The design files give both designs the paper's k_m = 3e8 N/m and ε = 0.2: a composite \
+         gear there is a lighter steel gear. Here each has the stiffness its own teeth and gear \
+         bodies give (`geardyn mesh-stiffness`): the teeth by the potential-energy method, the \
+         fillet foundation, the Hertzian contact, and the webs between hub and rim as elastic \
+         annuli in series. The plot stretches one stage-1 mesh period over the chapter: the \
+         stiffness jumps where a second tooth pair enters and leaves. The ordinary design's solid \
+         steel gears come out at {:.3e} N/m, close to the law (and to ISO 6336's 3.1e8); the \
+         braided webs (E = 45 GPa, G = 17 GPa, a quarter of steel's) twist under the load, the \
+         wheel's most, and take the lightweight design's stage 1 down to {:.3e} N/m, {:.0} % of \
+         the ordinary's, its variation ε to {:.3}. Both machines run from rest with their real \
+         stiffness (×{:.0} vertical motion).\n\n\
+         | | ordinary (law) | lightweight (law) | ordinary (geometry) | lightweight (geometry) |\n\
+         |---|---|---|---|---|\n",
+        o.stages[0].mean_n_per_m,
+        l.stages[0].mean_n_per_m,
+        100.0 * l.stages[0].mean_n_per_m / o.stages[0].mean_n_per_m,
+        l.stages[0].first_harmonic,
+        super::startup::MAGNIFY,
+    );
+    writeln!(
+        md,
+        "| mean k stage 1, 2 (1e8 N/m) | {:.2}, {:.2} | {:.2}, {:.2} | {:.2}, {:.2} | {:.2}, {:.2} |",
+        o.stages[0].law_mean_n_per_m / 1e8,
+        o.stages[1].law_mean_n_per_m / 1e8,
+        l.stages[0].law_mean_n_per_m / 1e8,
+        l.stages[1].law_mean_n_per_m / 1e8,
+        o.stages[0].mean_n_per_m / 1e8,
+        o.stages[1].mean_n_per_m / 1e8,
+        l.stages[0].mean_n_per_m / 1e8,
+        l.stages[1].mean_n_per_m / 1e8,
+    )
+    .ok();
+    writeln!(
+        md,
+        "| ε stage 1, 2 | {:.2}, {:.2} | {:.2}, {:.2} | {:.3}, {:.3} | {:.3}, {:.3} |",
+        o.stages[0].law_variation,
+        o.stages[1].law_variation,
+        l.stages[0].law_variation,
+        l.stages[1].law_variation,
+        o.stages[0].first_harmonic,
+        o.stages[1].first_harmonic,
+        l.stages[0].first_harmonic,
+        l.stages[1].first_harmonic,
+    )
+    .ok();
+    write!(md, "| two highest natural frequencies (krad/s) |").ok();
+    for v in w {
+        write!(md, " {:.1}, {:.1} |", top(v, 0) / 1e3, top(v, 1) / 1e3).ok();
+    }
+    write!(md, "\n| dynamic factor K_v mesh 1, 2 |").ok();
+    for s in sums {
+        let kv = s.dynamic_factor();
+        write!(md, " {:.3}, {:.3} |", kv[0], kv[1]).ok();
+    }
+    write!(md, "\n| δ1, δ2 peak-to-peak (µm) |").ok();
+    for s in sums {
+        write!(
+            md,
+            " {:.2}, {:.2} |",
+            s.dof[0].peak_to_peak * 1e6,
+            s.dof[1].peak_to_peak * 1e6
+        )
+        .ok();
+    }
+    write!(md, "\n| box x5 peak-to-peak (µm) |").ok();
+    for s in sums {
+        write!(md, " {:.2} |", s.dof[5].peak_to_peak * 1e6).ok();
+    }
+    md.push_str(
+        "\n\nWith the law, the lightweight design's smaller masses raise its mesh modes a \
+         quarter above the ordinary's; with its real stiffness they fall below them, and the \
+         teeth's peak load over the transmitted one (K_v) is still lower than the ordinary \
+         design's, which at the paper's 22 350 rpm now runs within 2 % of a natural frequency. \
+         (The series connection puts the whole web between the teeth and each gear's inertia; \
+         docs/MODEL.md 13 says what that leaves out.)",
+    );
+    Ok(md)
+}
