@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Runs the bit-for-bit reproducibility tests (tests/it/reproducible.rs, the pinned hashes, and
+# the fused step's copies in tests/it/step_reference.rs) on emulated CPUs: a Nehalem (x86-64
+# without FMA: the portable copy of the step, software fma) and a Haswell (FMA), under
+# qemu-user. The same hashes on both, and natively, are what "the same bits on any CPU" means.
+# Needs qemu-user (Debian: apt-get install qemu-user). Takes a few minutes.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+command -v qemu-x86_64 >/dev/null || {
+    echo "qemu-x86_64 not found: apt-get install qemu-user" >&2
+    exit 2
+}
+bin=$(cargo test --release --test it --no-run --message-format=json 2>/dev/null |
+    sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -n 1)
+[ -x "$bin" ] || { echo "could not build the integration tests" >&2; exit 1; }
+for cpu in Nehalem Haswell; do
+    echo "== qemu-x86_64 -cpu $cpu" >&2
+    qemu-x86_64 -cpu "$cpu" "$bin" --test-threads 2 reproducible step_reference
+done
