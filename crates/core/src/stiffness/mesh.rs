@@ -251,6 +251,15 @@ impl StageStiffness {
         out
     }
 
+    /// 0, the jumps, 2π: the edges of the pieces over which the stiffness is smooth, which the
+    /// quadratures below integrate one by one.
+    fn smooth_pieces_rad(&self) -> Vec<f64> {
+        let mut edges = self.contact_changes_rad();
+        edges.insert(0, 0.0);
+        edges.push(TAU);
+        edges
+    }
+
     /// Mean stiffness (N/m) and the Fourier coefficients of k / k_mean − 1 up to
     /// [`MAX_HARMONICS`]: the series the model can use, truncated to its harmonics by
     /// [`Fourier::series`].
@@ -259,9 +268,7 @@ impl StageStiffness {
         let mut mean = 0.0;
         let mut cos = [0.0; MAX_HARMONICS];
         let mut sin = [0.0; MAX_HARMONICS];
-        let mut edges = self.contact_changes_rad();
-        edges.insert(0, 0.0);
-        edges.push(TAU);
+        let edges = self.smooth_pieces_rad();
         let rule = gauss_legendre(12);
         let panels = 8;
         for w in edges.windows(2) {
@@ -294,9 +301,7 @@ impl StageStiffness {
         let series = fourier.series(harmonics);
         let mut sum = 0.0;
         let mut total = 0.0;
-        let mut edges = self.contact_changes_rad();
-        edges.insert(0, 0.0);
-        edges.push(TAU);
+        let edges = self.smooth_pieces_rad();
         let rule = gauss_legendre(12);
         for w in edges.windows(2) {
             sum += integrate(&rule, w[0], w[1], 8, |psi| {
