@@ -7,7 +7,7 @@
 //! motion is the model's) and the rim moving as a rigid ring on the web's outer edge, the web
 //! answers with two modes of a plane-stress annulus a ≤ r ≤ b of thickness t:
 //!
-//! - torsion (n = 0): u_θ(b) = F r_b (1/a² − 1/b²) / (4 π G t) per unit rotation, exact;
+//! - torsion (n = 0): the rim turns by F r_b (1/a² − 1/b²) / (4 π G t), exact;
 //! - translation (n = 1): the rim displaced rigidly by U, the hub fixed; the Navier equations
 //!   with u_r = U(r) cos θ, u_θ = V(r) sin θ have the four-constant general solution used below
 //!   (dilatation c1 r + c2 / r, rotation γ (c1 r − c2 / r), γ = 1/(1 − ν), and the irrotational
@@ -16,14 +16,18 @@
 //!
 //! Along the line of action the web adds c_web = r_b² (1/a² − 1/b²)/(4 π G t) + 1/k_n1.
 //!
-//! The fillet-foundation formula (Sainsot 2004) was fitted to solid gears: it already holds the
-//! deformation a solid steel body has under a tooth. What a web adds is therefore the web's
-//! compliance less that of a solid steel web of the full face width between the same radii:
-//! zero for the ordinary solid gear, positive for a thinner or softer web, negative (stiffer
-//! than solid steel) only for a web stiffer than steel. The rim's own bending is not modelled:
-//! with a web as wide as the face (every built-in design) ISO 6336-1's C_R is 1 whatever the
-//! rim, and for narrower webs the annulus gives C_R's trend (a thinner rim leaves a wider, so
-//! more compliant, web; see the tests).
+//! What a web adds is counted against a solid steel web of the full face width between the same
+//! radii: its compliance less that one's. That is a convention, ISO 6336-1's: the mesh stiffness
+//! of solid gears (c', c_γα, the paper's k_m) leaves out the twist and shift of the gear body
+//! between hub and rim (for the ordinary wheel 2.09e-9 m/N along the line of action, which would
+//! take 41 % off stage 1), and the tooth-only stiffness here follows it (the fillet foundation
+//! at h_f = 1.4 holds the rim, not the body: see [`super::tooth::FOUNDATION_BORE_RATIO`]). A
+//! thinner or softer web adds what it yields beyond the solid body, as ISO's C_R scales c' for a
+//! webbed blank; a web stiffer than solid steel would subtract. The solid body's own flexibility
+//! belongs to the gear as a rotor, which the lumped model takes as rigid. The rim's own bending
+//! is not modelled: with a web as wide as the face (every built-in design) ISO 6336-1's C_R is 1
+//! whatever the rim, and for narrower webs the annulus gives C_R's trend (a thinner rim leaves a
+//! wider, so more compliant, web; see the tests).
 //!
 //! The series connection puts the web between the mesh and the whole gear's inertia: the rim's
 //! own inertia, outboard of the web, is lumped with the hub's (the model has one rotation per

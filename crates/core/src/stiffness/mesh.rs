@@ -36,8 +36,8 @@ pub fn web_material_of(g: &GeometryParams) -> Elastic {
 pub struct GearBody {
     /// The web as built.
     pub web: Web,
-    /// A steel web of the full face width between the same radii: the solid body the fillet
-    /// foundation formula already holds.
+    /// A steel web of the full face width between the same radii: the solid body the mesh
+    /// stiffness is counted against (ISO 6336-1's convention, see [`super::body`]).
     pub solid: Web,
     /// The gear's base radius (m), where the line of action is tangent.
     pub base_radius_m: f64,
@@ -67,7 +67,8 @@ impl GearBody {
     }
 
     /// The compliance the web adds in series with the teeth (m/N): the web's less the solid
-    /// steel web's (zero for a solid steel gear).
+    /// steel web's (zero for a solid steel gear: the solid body's own twist is not part of the
+    /// mesh stiffness, by ISO 6336-1's convention).
     pub fn added_compliance_m_per_n(&self) -> f64 {
         self.web.compliance_m_per_n(self.base_radius_m)
             - self.solid.compliance_m_per_n(self.base_radius_m)

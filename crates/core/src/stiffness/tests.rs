@@ -210,6 +210,28 @@ fn the_composite_web_of_gear_2_twists_as_the_closed_form_says() {
     // Steel's is 45/206 of it: the solid reference.
     let solid = wheel.solid.torsion_m_per_n(wheel.base_radius_m);
     assert!((solid / torsion - 45.0 / 206.0).abs() < 1e-12);
+    // The convention docs/MODEL.md 13 states: the solid bodies' own twist and shift (2.09e-9
+    // m/N for the wheel) are left out of the mesh stiffness; counted in, they would take 41 %
+    // off the ordinary stage 1.
+    let ordinary = StageStiffness::of(&builtin("ordinary"), 0);
+    let solid_bodies: f64 = ordinary
+        .bodies
+        .iter()
+        .map(|b| b.solid.compliance_m_per_n(b.base_radius_m))
+        .sum();
+    let wheel_solid = ordinary.bodies[1]
+        .solid
+        .compliance_m_per_n(ordinary.bodies[1].base_radius_m);
+    assert!(
+        (wheel_solid / 2.09e-9 - 1.0).abs() < 0.01,
+        "{wheel_solid:e}"
+    );
+    let k = ordinary.fourier().mean_n_per_m;
+    let hub_referenced = 1.0 / (1.0 / k + solid_bodies);
+    assert!(
+        (1.0 - hub_referenced / k - 0.41).abs() < 0.01,
+        "{hub_referenced:e}"
+    );
 }
 
 #[test]
