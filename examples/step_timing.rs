@@ -6,7 +6,7 @@
 //! It times every compiled copy of the fused step this CPU can run (`StepPath`: FMA and
 //! portable; both give the same bits), batch by batch in turn so that they see the same load.
 //! The first line per joint is the path a model takes by default. Then the flexible step of
-//! `ordinary-geometric`, whose mesh stiffness is a Fourier series of 1, 4, 8 and 16 harmonics.
+//! `ordinary-geometric`, whose mesh stiffness is a Fourier series of 1 to 64 harmonics.
 //!
 //! Run with `cargo run --release --example step_timing`.
 
@@ -73,7 +73,7 @@ fn main() -> anyhow::Result<()> {
     report("rigid", &min_ns_per_step(&sys_r, y0.rigid()));
     // The computed mesh stiffness: its harmonics advance by the fundamental's phasor, so each
     // costs a complex multiply per stage time and mesh.
-    let harmonics = [1u32, 4, 8, 16];
+    let harmonics = [1u32, 4, 8, 16, 32, 64];
     let geometric: Vec<_> = harmonics
         .iter()
         .map(|&h| {

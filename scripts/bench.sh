@@ -4,7 +4,7 @@
 #     the criterion bench `step`; the step also as the fastest of 300 batches (example
 #     `step_timing`), which moves less with the load of a shared machine, and the compiled copy
 #     of the step this CPU runs (`StepPath`: fma or portable, the same bits), and the step with
-#     the computed mesh stiffness at 1, 4, 8 and 16 harmonics,
+#     the computed mesh stiffness at 1, 8, 32 and 64 harmonics,
 #   - simulated seconds per wall second: `simulate` 0.05 s (samples kept for its recording) and
 #     summaries only (RK4 0.5 s, DOPRI5 0.25 s); the wall time of `simulate` 0.01 / 0.05 / 0.25 s,
 #   - size (MB) and time (s) of writing a `compare` recording,
@@ -49,7 +49,7 @@ min_ns() { sed -n "s/^RK4 step, $1: \([0-9.]*\) ns.*/\1/p" "$tmp/timing.txt"; }
 flex_min=$(min_ns flexible)
 rigid_min=$(min_ns rigid)
 geo_ns() { sed -n "s/^RK4 step, flexible, computed stiffness with $1 harmonics: \([0-9.]*\) ns.*/\1/p" "$tmp/timing.txt"; }
-geo1=$(geo_ns 1); geo4=$(geo_ns 4); geo8=$(geo_ns 8); geo16=$(geo_ns 16)
+geo1=$(geo_ns 1); geo8=$(geo_ns 8); geo32=$(geo_ns 32); geo64=$(geo_ns 64)
 step_path=$(sed -n 's/^RK4 step, flexible: .*, path \(.*\))$/\1/p' "$tmp/timing.txt")
 
 # Wall time of `simulate` (with its recording) from its own report "... in T s, ..." (to 0.01 s).
@@ -110,7 +110,7 @@ row "RK4 step, flexible joint (14 states), criterion [ns]" "$flex_ns"
 row "RK4 step, rigid joint (12 states), criterion [ns]" "$rigid_ns"
 row "RK4 step, flexible, fastest of 300 batches [ns]" "${flex_min:-?}"
 row "RK4 step, rigid, fastest of 300 batches [ns]" "${rigid_min:-?}"
-row "RK4 step, flexible, computed stiffness, 1 / 4 / 8 / 16 harmonics [ns]" "${geo1:-?} / ${geo4:-?} / ${geo8:-?} / ${geo16:-?}"
+row "RK4 step, flexible, computed stiffness, 1 / 8 / 32 / 64 harmonics [ns]" "${geo1:-?} / ${geo8:-?} / ${geo32:-?} / ${geo64:-?}"
 row "DOPRI5, 0.005 s of the flexible model from rest [ms]" "$dp_ms"
 row "simulate 0.05 s, RK4 (with samples): simulated s / s" "$rate"
 row "summaries only 0.5 s, RK4: simulated s per wall s" "${rate_sum:-?}"

@@ -163,7 +163,7 @@ fn designs_show_prints_the_mean_and_eps_the_model_uses() {
     assert!(run.stdout.contains(&line), "{line} not in\n{}", run.stdout);
     assert!(
         run.stdout
-            .contains("computed from the teeth and bodies, 8 harmonics")
+            .contains("computed from the teeth and bodies, 32 harmonics")
     );
 }
 
@@ -210,4 +210,44 @@ fn the_composite_webs_lower_the_stiffness_and_the_mesh_modes_of_the_lightweight_
     // The box and base modes do not depend on the meshes: the lowest flexible one is the same.
     assert!((wlg[1] / wl[1] - 1.0).abs() < 1e-6);
     assert_eq!(light.mesh.stiffness_source, StiffnessSource::Geometry);
+}
+
+#[test]
+fn the_dynamic_factor_converges_with_the_harmonics_and_32_is_within_2_percent_of_64() {
+    // The stiffness jumps twice a period; the peak mesh force follows the jump ever more
+    // closely as harmonics are added, so K_v rises towards its limit as about 1/H, while the
+    // amplitudes converge much sooner. The default (32) is chosen from this, not from the
+    // curve's RMS error.
+    use geardyn::engine::{Horizon, SimOptions, Simulation, collect};
+    let run = |name: &str, harmonics: u32| {
+        let mut p = params(name);
+        p.mesh.stiffness_harmonics = harmonics;
+        let sim = Simulation::new(
+            Model::new(&p, Joint::Flexible, None),
+            SimOptions {
+                horizon: Horizon::Seconds(0.02),
+                ..SimOptions::default()
+            },
+        )
+        .expect("valid");
+        collect(&sim, None, None, &std::sync::atomic::AtomicBool::new(false))
+            .expect("runs")
+            .summary
+    };
+    for name in ["ordinary-geometric", "lightweight-geometric"] {
+        let s: Vec<_> = [8, 16, 32, 64].iter().map(|h| run(name, *h)).collect();
+        let kv: Vec<f64> = s.iter().map(|s| s.dynamic_factor()[0]).collect();
+        assert!(kv.windows(2).all(|w| w[1] > w[0]), "{name}: {kv:?}");
+        // The steps shrink: the gap 32 → 64 is less than half the gap 8 → 16 ... roughly as 1/H.
+        assert!(kv[3] - kv[2] < 0.5 * (kv[1] - kv[0]), "{name}: {kv:?}");
+        assert!((kv[2] / kv[3] - 1.0).abs() < 0.02, "{name}: {kv:?}");
+        // The amplitudes at 32 and 64 agree to 0.1 %.
+        for k in 0..7 {
+            let (a, b) = (s[2].dof[k].peak_to_peak, s[3].dof[k].peak_to_peak);
+            assert!(
+                (a / b - 1.0).abs() < 1e-3,
+                "{name} dof {k}: {a} against {b}"
+            );
+        }
+    }
 }

@@ -9,7 +9,7 @@ use crate::stiffness::{MeshPoint, StageStiffness, StiffnessSeries};
 use crate::table::{Column, Table};
 
 /// The harmonics whose RMS error the report lists.
-pub const ERROR_HARMONICS: [usize; 5] = [1, 2, 4, 8, 16];
+pub const ERROR_HARMONICS: [usize; 6] = [1, 4, 8, 16, 32, 64];
 
 /// One stage of the report.
 #[derive(Debug, Clone, PartialEq)]

@@ -79,12 +79,14 @@ impl StiffnessSource {
     }
 }
 
-/// The default number of harmonics of a computed mesh stiffness (docs/MODEL.md 13: enough
-/// that the series follows the curve between its jumps to about 2 % RMS).
-pub const DEFAULT_STIFFNESS_HARMONICS: u32 = 8;
+/// The default number of harmonics of a computed mesh stiffness (docs/MODEL.md 13): the
+/// stiffness jumps twice a period, and the peak mesh force converges as about 1/H with the
+/// harmonics; at 32 the dynamic factor of the built-in designs is within 2 % of its value at 64,
+/// the amplitudes within 0.1 %.
+pub const DEFAULT_STIFFNESS_HARMONICS: u32 = 32;
 
 /// The most harmonics a computed mesh stiffness may use.
-pub const MAX_STIFFNESS_HARMONICS: u32 = 16;
+pub const MAX_STIFFNESS_HARMONICS: u32 = 64;
 
 fn default_stiffness_harmonics() -> u32 {
     DEFAULT_STIFFNESS_HARMONICS
@@ -170,7 +172,7 @@ pub struct Meshes {
     #[serde(default)]
     pub stiffness_source: StiffnessSource,
     /// Harmonics of the computed stiffness used by the model with `stiffness_source =
-    /// "geometry"` (1 ..= 16, default 8).
+    /// "geometry"` (1 ..= 64, default 32).
     #[serde(default = "default_stiffness_harmonics")]
     pub stiffness_harmonics: u32,
     /// Mean mesh stiffness k_m1, k_m2 (N/m).

@@ -160,8 +160,8 @@ pub(super) fn validate(p: &DesignParams, origin: &str) -> Result<(), DesignError
         return Err(c.fail(
             "mesh.stiffness_harmonics",
             f64::from(m.stiffness_harmonics),
-            "must be a whole number from 1 to 16 (8, the default, follows the computed \
-             stiffness to about 2 % RMS)",
+            "must be a whole number from 1 to 64 (32, the default, gives the dynamic \
+             factor within 2 % of its value at 64)",
         ));
     }
     c.each(

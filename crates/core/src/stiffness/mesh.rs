@@ -271,7 +271,7 @@ impl StageStiffness {
         let mut sin = [0.0; MAX_HARMONICS];
         let edges = self.smooth_pieces_rad();
         let rule = gauss_legendre(12);
-        let panels = 8;
+        let panels = 48;
         for w in edges.windows(2) {
             let width = (w[1] - w[0]) / panels as f64;
             for p in 0..panels {
@@ -305,7 +305,7 @@ impl StageStiffness {
         let edges = self.smooth_pieces_rad();
         let rule = gauss_legendre(12);
         for w in edges.windows(2) {
-            sum += integrate(&rule, w[0], w[1], 8, |psi| {
+            sum += integrate(&rule, w[0], w[1], 48, |psi| {
                 let k = self.at(psi).stiffness_n_per_m / fourier.mean_n_per_m;
                 let e = k - series.factor_at(psi);
                 e * e
@@ -327,7 +327,7 @@ impl StageStiffness {
 pub struct Fourier {
     /// Mean mesh stiffness (N/m).
     pub mean_n_per_m: f64,
-    /// a_h of k / k_mean, h = 1 ..= 16.
+    /// a_h of k / k_mean, h = 1 ..= 64.
     pub cos: [f64; MAX_HARMONICS],
     /// b_h of k / k_mean.
     pub sin: [f64; MAX_HARMONICS],

@@ -75,16 +75,27 @@ impl StiffnessSeries {
         }
     }
 
-    /// Σ_{h=2..n} (a_h cos hψ + b_h sin hψ) from the fundamental's phasor.
+    /// Σ_{h=2..n} (a_h cos hψ + b_h sin hψ) from the fundamental's phasor z = (cos ψ, sin ψ):
+    /// the even harmonics from z² by steps of z², the odd ones from z³ by the same steps, two
+    /// independent chains of rotations, so the recurrence's latency is half a single chain's.
     #[inline(never)]
     pub fn higher(&self, c: f64, s: f64) -> f64 {
-        let mut acc = 0.0;
-        let (mut ch, mut sh) = (c, s);
-        for h in 1..self.count {
-            (ch, sh) = (ch * c - sh * s, sh * c + ch * s);
-            acc += self.cos[h] * ch + self.sin[h] * sh;
+        let rotate = |(x, y): (f64, f64), (u, v): (f64, f64)| (x * u - y * v, y * u + x * v);
+        let z2 = rotate((c, s), (c, s));
+        let (mut even, mut odd) = (z2, rotate(z2, (c, s)));
+        let (mut acc_even, mut acc_odd) = (0.0, 0.0);
+        // Index k holds harmonic k + 1: even harmonics at odd k, odd ones (from 3) at even k.
+        let mut k = 1;
+        while k < self.count {
+            acc_even += self.cos[k] * even.0 + self.sin[k] * even.1;
+            if k + 1 < self.count {
+                acc_odd += self.cos[k + 1] * odd.0 + self.sin[k + 1] * odd.1;
+            }
+            even = rotate(even, z2);
+            odd = rotate(odd, z2);
+            k += 2;
         }
-        acc
+        acc_even + acc_odd
     }
 
     /// k / k_mean at mesh phase ψ (rad).
@@ -142,6 +153,24 @@ mod tests {
                     })
                     .sum::<f64>();
             assert!((s.factor_at(psi) - direct).abs() < 1e-14, "{psi}");
+        }
+    }
+
+    #[test]
+    fn sixty_four_harmonics_by_recurrence_stay_within_rounding_of_the_cosines() {
+        let a: Vec<f64> = (1..=64).map(|h| 0.1 / h as f64).collect();
+        let b: Vec<f64> = (1..=64).map(|h| -0.05 / (h * h) as f64).collect();
+        let s = StiffnessSeries::new(&a, &b);
+        for i in 0..200 {
+            let psi = 0.0317 * i as f64;
+            let direct: f64 = 1.0
+                + (1..=64)
+                    .map(|h| {
+                        let (sh, ch) = crate::math::sin_cos(h as f64 * psi);
+                        a[h - 1] * ch + b[h - 1] * sh
+                    })
+                    .sum::<f64>();
+            assert!((s.factor_at(psi) - direct).abs() < 1e-13, "{psi}");
         }
     }
 

@@ -238,7 +238,7 @@ fn the_composite_web_of_gear_2_twists_as_the_closed_form_says() {
 fn the_fourier_series_converges_to_the_curve() {
     // The stiffness jumps twice a period, so its series converges slowly (the error of a
     // truncated series of a function with jumps falls as 1/√H): the RMS error never grows with
-    // more harmonics (Parseval) and is below 6 % at the default 8.
+    // more harmonics (Parseval) and is below 6 % at 8.
     for name in ["ordinary", "lightweight"] {
         let stages = MeshStiffness::of(&builtin(name)).stages;
         for s in &stages {
@@ -252,6 +252,16 @@ fn the_fourier_series_converges_to_the_curve() {
                 "{name}: {errors:?}"
             );
             assert!(errors[3] < 0.06, "{name} stage {}: {errors:?}", s.stage + 1);
+            // The order: the L2 error of a truncated series of a function with jumps falls as
+            // H^(-1/2), √2 per doubling, once the harmonics resolve the smooth parts.
+            let e = |h: usize| s.series_rms_error(&f, h);
+            for h in [16, 32] {
+                let ratio = e(h) / e(2 * h);
+                assert!(
+                    (ratio / 2f64.sqrt() - 1.0).abs() < 0.1,
+                    "{name} {h}: {ratio}"
+                );
+            }
             // The series' mean is the curve's: the zeroth harmonic is the mean itself.
             let curve = s.curve(4096);
             let sampled: f64 =
