@@ -97,18 +97,18 @@ lightweight, Rest, flexible: 7654fed957fca773\n\
 lightweight, Rest, rigid: 5482b7f9ffc68061\n\
 lightweight, Static, flexible: d095e743b0cc4fc0\n\
 lightweight, Static, rigid: 4c86d884698a2d4d\n\
-ordinary-geometric, Rest, flexible: 202e07d2a7020ac0\n\
-ordinary-geometric, Rest, rigid: 022ae40d2c92a173\n\
-ordinary-geometric, Static, flexible: 673df3f06a0c8c1b\n\
-ordinary-geometric, Static, rigid: 6288664602889d6f\n\
-composite-gears-geometric, Rest, flexible: fd8a88fd06cd3454\n\
-composite-gears-geometric, Rest, rigid: 39b118d452a7bfa7\n\
-composite-gears-geometric, Static, flexible: bcf3195d6aecc288\n\
-composite-gears-geometric, Static, rigid: 475228e28ab70171\n\
-lightweight-geometric, Rest, flexible: a0aa8e3bb39741fe\n\
-lightweight-geometric, Rest, rigid: b4024a18af0f6c0c\n\
-lightweight-geometric, Static, flexible: 24b9d79581f2a091\n\
-lightweight-geometric, Static, rigid: 74a0b7e33d042b6a\n\
+ordinary-geometric, Rest, flexible: 65e5c015622a373c\n\
+ordinary-geometric, Rest, rigid: c879bca5ae1c12fa\n\
+ordinary-geometric, Static, flexible: 2665ef54e39e3846\n\
+ordinary-geometric, Static, rigid: df06b6601605accd\n\
+composite-gears-geometric, Rest, flexible: 88f72336b46aafc1\n\
+composite-gears-geometric, Rest, rigid: edf53b6c8013e1a0\n\
+composite-gears-geometric, Static, flexible: ac12db0b0e4301b9\n\
+composite-gears-geometric, Static, rigid: 7c2581210c1a0229\n\
+lightweight-geometric, Rest, flexible: a0b68641013655a8\n\
+lightweight-geometric, Rest, rigid: 424c7b563ee7cc71\n\
+lightweight-geometric, Static, flexible: 365666df85a21a5e\n\
+lightweight-geometric, Static, rigid: 9007aecd6b0ddc13\n\
 ordinary, reverted, Rest, flexible: 707d2d4b717f0004\n\
 ordinary, reverted, Rest, rigid: 28efe80639e06618\n\
 ordinary, reverted, Static, flexible: 5193773078441736\n\
@@ -121,18 +121,18 @@ lightweight, reverted, Rest, flexible: 4688cb0dcdd20fbc\n\
 lightweight, reverted, Rest, rigid: 22f6276d7c4deabc\n\
 lightweight, reverted, Static, flexible: 396c596aed93f168\n\
 lightweight, reverted, Static, rigid: 30fe7454cfcfe7e3\n\
-ordinary-geometric, reverted, Rest, flexible: b05d88309ae07e85\n\
-ordinary-geometric, reverted, Rest, rigid: 78cc346c60eec534\n\
-ordinary-geometric, reverted, Static, flexible: 5f3da4e46ea22b76\n\
-ordinary-geometric, reverted, Static, rigid: 8145f43f894c1758\n\
-composite-gears-geometric, reverted, Rest, flexible: 56b44a7afb80f71b\n\
-composite-gears-geometric, reverted, Rest, rigid: 2e075517fccf91b3\n\
-composite-gears-geometric, reverted, Static, flexible: 39e7461310a63040\n\
-composite-gears-geometric, reverted, Static, rigid: 804433826a216648\n\
-lightweight-geometric, reverted, Rest, flexible: 8ec10a22c6393c7c\n\
-lightweight-geometric, reverted, Rest, rigid: 6b6888d63e43f01f\n\
-lightweight-geometric, reverted, Static, flexible: 74a4e8545589af38\n\
-lightweight-geometric, reverted, Static, rigid: 939196317196748b\n\
+ordinary-geometric, reverted, Rest, flexible: 0cf178297945dc6b\n\
+ordinary-geometric, reverted, Rest, rigid: 8456f3c4f76c745f\n\
+ordinary-geometric, reverted, Static, flexible: a52984b7c9dbd772\n\
+ordinary-geometric, reverted, Static, rigid: 042123314077b368\n\
+composite-gears-geometric, reverted, Rest, flexible: 4f069d88453d3d1a\n\
+composite-gears-geometric, reverted, Rest, rigid: c4c93ad7309e73f6\n\
+composite-gears-geometric, reverted, Static, flexible: f3544b9efa6bac39\n\
+composite-gears-geometric, reverted, Static, rigid: bc8b1f7421b75a4f\n\
+lightweight-geometric, reverted, Rest, flexible: c8611cf74c29ab55\n\
+lightweight-geometric, reverted, Rest, rigid: 91f030e0d594257f\n\
+lightweight-geometric, reverted, Static, flexible: 0c5ebd5bfdb74e5e\n\
+lightweight-geometric, reverted, Static, rigid: 6c8543fe08511346\n\
 ordinary with interference, Rest, flexible: 35735c9b096adb44\n\
 ordinary with interference, Rest, rigid: 295499124a80acc4\n\
 ordinary with interference, Static, flexible: d43e00f3ebf7c38c\n\
