@@ -92,6 +92,10 @@ fn print_mesh_stiffness(d: &Design, m: &Model) {
         );
     }
     if p.mesh.stiffness_source == StiffnessSource::Law {
+        if let Err(e) = d.check_stiffness_inputs() {
+            println!("    from the geometry     not computed: {e}");
+            return;
+        }
         let computed = MeshStiffness::of(p);
         for (j, s) in computed.stages.iter().enumerate() {
             let f = s.fourier();

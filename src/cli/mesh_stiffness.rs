@@ -39,6 +39,7 @@ pub fn run(a: MeshStiffnessArgs) -> CliResult {
     }
     common::distinct_outputs(&[("--csv", &a.csv), ("--save", &a.save)])?;
     let design = common::load(&a.design)?;
+    design.check_stiffness_inputs()?;
     let csv = common::csv_output(&a.csv)?;
     let recording = Recording::reserve(
         &a.save,

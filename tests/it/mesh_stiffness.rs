@@ -147,6 +147,33 @@ fn bad_inputs_exit_2_and_say_what_to_change() {
             run.describe()
         );
     }
+
+    // The same file with the law loads (the law needs no moduli), but the stiffness it cannot
+    // compute is refused by `mesh-stiffness`, and `designs show` says why it shows none.
+    let law = std::fs::read_to_string(&file).expect("read").replace(
+        "stiffness_source = \"geometry\"",
+        "stiffness_source = \"law\"",
+    );
+    let law_file = dir.path().join("law-no-modulus.toml");
+    std::fs::write(&law_file, law).expect("write");
+    let run = geardyn_in(
+        dir.path(),
+        &["mesh-stiffness", "--design", path_str(&law_file)],
+    );
+    assert_eq!(run.code, Some(2), "{}", run.describe());
+    assert!(
+        run.stderr
+            .contains("`geometry.composite_youngs_modulus_pa` is missing"),
+        "{}",
+        run.describe()
+    );
+    let show = geardyn(&["designs", "show", path_str(&law_file)]);
+    assert!(show.success(), "{}", show.describe());
+    assert!(
+        show.stdout.contains("from the geometry     not computed") && !show.stdout.contains("NaN"),
+        "{}",
+        show.stdout
+    );
 }
 
 #[test]

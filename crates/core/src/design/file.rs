@@ -211,6 +211,25 @@ impl Design {
         self.params.gear_train_dims()
     }
 
+    /// Whether the mesh stiffness can be computed from this design's geometry (as
+    /// `geardyn mesh-stiffness` and `designs show` do for any design): the composite webs'
+    /// elastic constants given, and a contact ratio above 1 on both stages. A design with
+    /// `mesh.stiffness_source = "geometry"` has passed this check at load.
+    pub fn check_stiffness_inputs(&self) -> Result<(), DesignError> {
+        let geometry = |problem: super::GeometryError| DesignError::Geometry {
+            origin: self.origin.clone(),
+            location: self.location(&problem.key()),
+            key: problem.key(),
+            problem: Box::new(problem),
+        };
+        check_stiffness_inputs(&self.params, &self.gear_train_dims(), &self.origin).map_err(|e| {
+            match e {
+                Ok(missing) => missing,
+                Err(problem) => geometry(problem),
+            }
+        })
+    }
+
     /// The design's name.
     pub fn name(&self) -> &str {
         &self.params.name
