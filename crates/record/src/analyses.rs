@@ -36,15 +36,7 @@ pub fn ramp_color(i: usize, n: usize) -> [u8; 3] {
 }
 
 fn style(rec: &RecordingStream, path: &str, label: &str, rgb: [u8; 3]) -> Result<(), RecordError> {
-    let [r, g, b] = rgb;
-    rec.log_static(
-        path,
-        &rerun::SeriesLines::new()
-            .with_names([label])
-            .with_colors([rerun::Color::from_rgb(r, g, b)])
-            .with_widths([1.5]),
-    )?;
-    Ok(())
+    crate::series::log_line_style(rec, path, label, rgb, 1.5, false)
 }
 
 fn panels(bp: Blueprint, timeline: &str) -> Blueprint {

@@ -250,3 +250,25 @@ pub(super) fn log_series(
     }
     Ok(())
 }
+
+/// A plotted line's style (legend name, colour, width; a staircase with `step`), logged once
+/// as static data on the line's entity: every plot of every recording styles its lines here.
+pub(crate) fn log_line_style(
+    rec: &RecordingStream,
+    path: &str,
+    name: &str,
+    color: [u8; 3],
+    width: f32,
+    step: bool,
+) -> Result<(), RecordError> {
+    let [r, g, b] = color;
+    let mut style = rerun::SeriesLines::new()
+        .with_names([name])
+        .with_colors([rerun::Color::from_rgb(r, g, b)])
+        .with_widths([width]);
+    if step {
+        style = style.with_interpolation_mode(rerun::components::InterpolationMode::StepAfter);
+    }
+    rec.log_static(path, &style)?;
+    Ok(())
+}

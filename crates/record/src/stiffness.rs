@@ -33,14 +33,7 @@ fn series(
     width: f32,
     points: impl Iterator<Item = (f64, f64)>,
 ) -> Result<(), RecordError> {
-    let [r, g, b] = rgb;
-    rec.log_static(
-        path,
-        &rerun::SeriesLines::new()
-            .with_names([label])
-            .with_colors([rerun::Color::from_rgb(r, g, b)])
-            .with_widths([width]),
-    )?;
+    crate::series::log_line_style(rec, path, label, rgb, width, false)?;
     let (x, y): (Vec<i64>, Vec<f64>) = points.map(|(p, v)| (tenths(p), v)).unzip();
     rec.send_columns(
         path,

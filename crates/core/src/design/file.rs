@@ -216,16 +216,20 @@ impl Design {
     /// elastic constants given, and a contact ratio above 1 on both stages. A design with
     /// `mesh.stiffness_source = "geometry"` has passed this check at load.
     pub fn check_stiffness_inputs(&self) -> Result<(), DesignError> {
-        let geometry = |problem: super::GeometryError| DesignError::Geometry {
-            origin: self.origin.clone(),
-            location: self.location(&problem.key()),
-            key: problem.key(),
-            problem: Box::new(problem),
-        };
         check_stiffness_inputs(&self.params, &self.gear_train_dims(), &self.origin).map_err(|e| {
             match e {
-                Ok(missing) => missing,
-                Err(problem) => geometry(problem),
+                DesignError::Geometry {
+                    origin,
+                    location: None,
+                    key,
+                    problem,
+                } => DesignError::Geometry {
+                    location: self.location(&key),
+                    origin,
+                    key,
+                    problem,
+                },
+                other => other,
             }
         })
     }
@@ -269,20 +273,25 @@ fn describe_toml_error(text: &str, e: &toml::de::Error) -> String {
 fn check(params: &DesignParams, origin: &str) -> Result<(), DesignError> {
     super::validate::validate(params, origin)?;
     let dims = params.gear_train_dims();
-    let geometry = |problem: super::GeometryError| DesignError::Geometry {
+    params
+        .geometry
+        .validate(&dims)
+        .map_err(|problem| geometry_error(origin, problem))?;
+    if params.mesh.stiffness_source == super::StiffnessSource::Geometry {
+        check_stiffness_inputs(params, &dims, origin)?;
+    }
+    Ok(())
+}
+
+/// A geometry problem as the design error that names its key (its line and column are added
+/// by the caller that has the file's locations).
+fn geometry_error(origin: &str, problem: super::GeometryError) -> DesignError {
+    DesignError::Geometry {
         origin: origin.to_string(),
         location: None,
         key: problem.key(),
         problem: Box::new(problem),
-    };
-    params.geometry.validate(&dims).map_err(geometry)?;
-    if params.mesh.stiffness_source == super::StiffnessSource::Geometry {
-        check_stiffness_inputs(params, &dims, origin).map_err(|e| match e {
-            Ok(missing) => missing,
-            Err(problem) => geometry(problem),
-        })?;
     }
-    Ok(())
 }
 
 /// What the computed mesh stiffness needs beyond a buildable geometry: the composite web's
@@ -293,7 +302,7 @@ fn check_stiffness_inputs(
     params: &DesignParams,
     dims: &crate::gear_geometry::GearTrainDims,
     origin: &str,
-) -> Result<(), Result<DesignError, super::GeometryError>> {
+) -> Result<(), DesignError> {
     let g = &params.geometry;
     if g.gear_construction == super::GearConstruction::Composite {
         for (key, absent, example) in [
@@ -309,7 +318,7 @@ fn check_stiffness_inputs(
             ),
         ] {
             if absent {
-                return Err(Ok(DesignError::Missing {
+                return Err(DesignError::Missing {
                     origin: origin.to_string(),
                     key: key.to_string(),
                     fix: format!(
@@ -318,17 +327,20 @@ fn check_stiffness_inputs(
                          (your material's measured value) to the [geometry] table, or use \
                          mesh.stiffness_source = \"law\""
                     ),
-                }));
+                });
             }
         }
     }
     for stage in 0..2 {
         let ratio = crate::gear_geometry::LineOfAction::of_stage(dims, stage).contact_ratio();
         if ratio.is_nan() || ratio <= 1.0 {
-            return Err(Err(super::GeometryError::ContactRatioBelowOne {
-                stage_number: stage + 1,
-                contact_ratio: ratio,
-            }));
+            return Err(geometry_error(
+                origin,
+                super::GeometryError::ContactRatioBelowOne {
+                    stage_number: stage + 1,
+                    contact_ratio: ratio,
+                },
+            ));
         }
     }
     Ok(())

@@ -138,6 +138,16 @@ impl StiffnessSeries {
 mod tests {
     use super::*;
 
+    /// 1 + Σ (a_h cos hψ + b_h sin hψ), every harmonic from its own sine and cosine.
+    fn direct(a: &[f64], b: &[f64], psi: f64) -> f64 {
+        1.0 + (1..=a.len())
+            .map(|h| {
+                let (sh, ch) = crate::math::sin_cos(h as f64 * psi);
+                a[h - 1] * ch + b[h - 1] * sh
+            })
+            .sum::<f64>()
+    }
+
     #[test]
     fn the_recurrence_gives_the_harmonics_the_cosines_give() {
         let a = [0.1, -0.05, 0.02, 0.01, -0.004, 0.003, 0.002, -0.001];
@@ -145,14 +155,10 @@ mod tests {
         let s = StiffnessSeries::new(&a, &b);
         for i in 0..100 {
             let psi = 0.37 * i as f64;
-            let direct: f64 = 1.0
-                + (1..=8)
-                    .map(|h| {
-                        let (sh, ch) = crate::math::sin_cos(h as f64 * psi);
-                        a[h - 1] * ch + b[h - 1] * sh
-                    })
-                    .sum::<f64>();
-            assert!((s.factor_at(psi) - direct).abs() < 1e-14, "{psi}");
+            assert!(
+                (s.factor_at(psi) - direct(&a, &b, psi)).abs() < 1e-14,
+                "{psi}"
+            );
         }
     }
 
@@ -163,14 +169,10 @@ mod tests {
         let s = StiffnessSeries::new(&a, &b);
         for i in 0..200 {
             let psi = 0.0317 * i as f64;
-            let direct: f64 = 1.0
-                + (1..=64)
-                    .map(|h| {
-                        let (sh, ch) = crate::math::sin_cos(h as f64 * psi);
-                        a[h - 1] * ch + b[h - 1] * sh
-                    })
-                    .sum::<f64>();
-            assert!((s.factor_at(psi) - direct).abs() < 1e-13, "{psi}");
+            assert!(
+                (s.factor_at(psi) - direct(&a, &b, psi)).abs() < 1e-13,
+                "{psi}"
+            );
         }
     }
 

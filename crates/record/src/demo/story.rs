@@ -99,27 +99,6 @@ pub(crate) fn story_column(times: impl IntoIterator<Item = f64>) -> Vec<TimeColu
     vec![TimeColumn::new_duration_secs(STORY_TIMELINE, times)]
 }
 
-/// A plotted line's style, logged once.
-pub(crate) fn log_line_style(
-    rec: &RecordingStream,
-    path: &str,
-    name: &str,
-    color: [u8; 3],
-    width: f32,
-    step: bool,
-) -> Result<(), RecordError> {
-    let [r, g, b] = color;
-    let mut style = rerun::SeriesLines::new()
-        .with_names([name])
-        .with_colors([rerun::Color::from_rgb(r, g, b)])
-        .with_widths([width]);
-    if step {
-        style = style.with_interpolation_mode(rerun::components::InterpolationMode::StepAfter);
-    }
-    rec.log_static(path, &style)?;
-    Ok(())
-}
-
 /// A plotted line: its style and its values at story times.
 pub(crate) fn log_line(
     rec: &RecordingStream,
@@ -128,7 +107,7 @@ pub(crate) fn log_line(
     times: &[f64],
     values: impl IntoIterator<Item = f64>,
 ) -> Result<(), RecordError> {
-    log_line_style(rec, path, name, color, 1.5, step)?;
+    crate::series::log_line_style(rec, path, name, color, 1.5, step)?;
     rec.send_columns(
         path,
         story_column(times.iter().copied()),
