@@ -126,7 +126,12 @@ fn recording(c: &mut Criterion) {
                 Arrangement::Compare,
                 &runs,
                 200.0,
-                "bench",
+                &record::About {
+                    title: "bench",
+                    command: "cargo bench",
+                    recording: "compare",
+                    layout: record::Layout::Standard,
+                },
             )
             .expect("written");
             file.commit().expect("renamed")

@@ -47,7 +47,12 @@ fn main() -> anyhow::Result<()> {
         Arrangement::Compare,
         &runs,
         magnify,
-        "three designs from rest",
+        &record::About {
+            title: "three designs from rest",
+            command: "cargo run --example own_recording",
+            recording: "compare",
+            layout: record::Layout::Standard,
+        },
     )?;
     let written = file.commit()?;
     for (p, c) in prepared.iter().zip(&collected) {

@@ -30,3 +30,7 @@ $bin runup --design ordinary --speed-rpm 2000:25000 --duration 2 --save "$work/r
 shot "$work/runup.rrd" runup.png 1600x1000
 $bin campbell --design lightweight --speed-rpm 2000:25000 --save "$work/campbell.rrd" >/dev/null
 shot "$work/campbell.rrd" campbell.png 1600x900
+$bin compare --layout teacher --save "$work/teacher.rrd" >/dev/null
+shot "$work/teacher.rrd" compare-teacher.png 1600x900
+$bin compare --layout engineer --save "$work/engineer.rrd" >/dev/null
+shot "$work/engineer.rrd" compare-engineer.png 1600x900

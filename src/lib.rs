@@ -10,7 +10,8 @@
 //! - [`geometry`] ([`geardyn_geometry`]): the 3D parts and their masses (parry3d);
 //! - [`record`] ([`geardyn_record`]): Rerun recordings;
 //! - here: [`prepare`] (a design made ready to run and record), [`files`] (outputs that
-//!   appear only when complete) and [`share`] (a recording as a web page).
+//!   appear only when complete), [`share`] (a recording as a web page) and [`catalogue`] (a
+//!   folder of recordings as one table).
 
 pub use geardyn_core::{
     analysis, csv, design, engine, error, gear_geometry, model, reference, solver, stiffness, table,
@@ -18,6 +19,8 @@ pub use geardyn_core::{
 pub use geardyn_geometry as geometry;
 pub use geardyn_record as record;
 
+pub mod catalogue;
 pub mod files;
 pub mod prepare;
+pub mod shards;
 pub mod share;

@@ -2,11 +2,16 @@
 //! `mass_source` says, through [`PartMasses`]) and a checked simulation.
 
 use geardyn_core::design::Design;
-use geardyn_core::engine::{Collected, RunError, SimOptions, Simulation};
+use std::io::Write;
+use std::sync::atomic::AtomicBool;
+
+use geardyn_core::engine::{
+    CollectError, Collected, Envelope, RunError, SimOptions, Simulation, collect_with,
+};
 use geardyn_core::error::{ErrorKind, Kinded};
 use geardyn_core::model::{MassError, Model};
 use geardyn_geometry::{Machine, MeshError, PartMasses, build_machine};
-use geardyn_record::RecordedRun;
+use geardyn_record::{MOTION_FRAMES, RecordedRun, signal_fns};
 
 /// Why a design could not be prepared.
 #[derive(Debug, thiserror::Error)]
@@ -72,6 +77,24 @@ impl Prepared {
             machine,
             simulation,
         })
+    }
+
+    /// Runs the simulation once for a recording: the summary; a response every
+    /// [`MOTION_FRAMES`]-th of the run for the 3D motion and every contact change for the
+    /// lanes; the min/max envelope of every recorded signal over every output (every output
+    /// itself with `full_rate`); every output to `csv` when given. Memory does not grow with
+    /// the duration, except with `full_rate`.
+    pub fn collect_for_recording(
+        &self,
+        csv: Option<&mut dyn Write>,
+        stop: &AtomicBool,
+        full_rate: bool,
+    ) -> Result<Collected, CollectError> {
+        let sim = &self.simulation;
+        let outputs = sim.output_count();
+        let frames = outputs.div_ceil(MOTION_FRAMES).max(1);
+        let envelope = Envelope::of(sim, &signal_fns(), full_rate);
+        collect_with(sim, Some(frames), Some(envelope), csv, stop)
     }
 
     /// The model.

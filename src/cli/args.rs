@@ -8,6 +8,7 @@ use geardyn::analysis::vr::DEFAULT_ENSEMBLE_SPREAD;
 use geardyn::design::Joint;
 use geardyn::engine::{Horizon, IntegratorKind, SimOptions};
 use geardyn::model::{Dof, InitialCondition};
+use geardyn::record::Layout;
 
 use super::common::parse_with;
 
@@ -42,6 +43,17 @@ pub struct RunArgs {
     /// Magnification of the vertical displacements in the 3D view (default: automatic).
     #[arg(long, allow_negative_numbers = true)]
     pub magnify: Option<f64>,
+    /// The layout the recording opens in: standard, teacher (the story, a large 3D view) or
+    /// engineer (every series, the tables, the contact lanes). A saved recording `X.rrd` also
+    /// gets `X.standard.rbl`, `X.teacher.rbl` and `X.engineer.rbl` beside it: drop one on the
+    /// viewer to switch.
+    #[arg(long, default_value = "standard", value_parser = parse_with::<Layout>)]
+    pub layout: Layout,
+    /// Record every output of every series instead of their min/max envelope (16 384 buckets
+    /// per series, every peak kept); refused when the file or the memory it needs would not
+    /// fit this machine.
+    #[arg(long)]
+    pub full_rate: bool,
 }
 
 impl RunArgs {
@@ -157,4 +169,20 @@ pub struct QArgs {
     /// Save the Rerun recording here (.rrd); without it no recording is written.
     #[arg(long)]
     pub save: Option<PathBuf>,
+}
+
+/// The shard options of the commands that run many independent cases (`vr-map`, `vr-curve`).
+#[derive(Debug, Clone, Args)]
+pub struct ShardArgs {
+    /// Compute only shard K of N of the cases (case i of every design to shard i mod N + 1),
+    /// into --out: `auto` reads K and N from the scheduler's array variables (Slurm, PBS,
+    /// LSF, SGE, or GEARDYN_SHARD=K/N); `geardyn merge DIR` joins the shards.
+    #[arg(long, requires = "out")]
+    pub shard: Option<String>,
+    /// The folder the shards write their results and manifests into.
+    #[arg(long, requires = "shard")]
+    pub out: Option<PathBuf>,
+    /// Skip this shard if its results are already complete in --out.
+    #[arg(long, requires = "shard")]
+    pub resume: bool,
 }

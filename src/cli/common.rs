@@ -11,7 +11,7 @@ use geardyn::design::Design;
 use geardyn::engine::{Collected, Outcome};
 use geardyn::error::{ErrorKind, Kinded, OptionField};
 use geardyn::files::{AtomicFile, TextOutput};
-use geardyn::record::{RecordError, Sink};
+use geardyn::record::{Layout, RecordError, Sink};
 use geardyn::table::Table;
 
 /// Exit code for bad input (a design file, an option, an output path): fix the input.
@@ -218,10 +218,25 @@ fn rerun_on_path() -> bool {
 /// Where a recording goes: a file being written under a temporary name, or a viewer.
 #[derive(Debug)]
 pub enum Recording {
-    /// `--save` (or the default file): renamed into place by [`Recording::finish`].
-    File(AtomicFile),
+    /// `--save` (or the default file): renamed into place by [`Recording::write`], with the
+    /// layout files reserved beside it by [`Recording::with_layouts`].
+    File {
+        /// The recording.
+        file: AtomicFile,
+        /// The `.rbl` files beside it.
+        layouts: Vec<(Layout, AtomicFile)>,
+    },
     /// A viewer spawned from `rerun` on PATH.
     Viewer,
+}
+
+/// What a recording wrote.
+#[derive(Debug, Default)]
+pub struct Written {
+    /// The recording (none when it went to a viewer).
+    pub recording: Option<PathBuf>,
+    /// The layout files beside it.
+    pub layouts: Vec<(Layout, PathBuf)>,
 }
 
 impl Recording {
@@ -250,25 +265,104 @@ impl Recording {
             )));
         }
         let (file, _) = AtomicFile::create(&path).doing("reserving the recording file")?;
-        Ok(Some(Recording::File(file)))
+        Ok(Some(Recording::File {
+            file,
+            layouts: Vec::new(),
+        }))
     }
 
-    /// Writes the recording with `write` and, for a file, renames it into place.
+    /// Also reserves, beside a recording file `X.rrd`, a layout file for each layout:
+    /// `X.standard.rbl`, `X.teacher.rbl`, `X.engineer.rbl`.
+    pub fn with_layouts(self) -> Result<Self, Failure> {
+        match self {
+            Recording::File { file, .. } => {
+                let layouts = Layout::ALL
+                    .into_iter()
+                    .map(|l| {
+                        let path = geardyn::share::layout_file(file.target(), l);
+                        AtomicFile::create(&path)
+                            .map(|(f, _)| (l, f))
+                            .doing("reserving the layout files")
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
+                Ok(Recording::File { file, layouts })
+            }
+            Recording::Viewer => Ok(Recording::Viewer),
+        }
+    }
+
+    /// Writes the recording with `write` and each reserved layout file with `layout`, and, for
+    /// files, renames them into place.
     pub fn write(
         self,
         write: impl FnOnce(Sink<'_>) -> Result<(), RecordError>,
-    ) -> Result<Option<PathBuf>, Failure> {
+        layout: impl Fn(Layout, &Path) -> Result<(), RecordError>,
+    ) -> Result<Written, Failure> {
         match self {
-            Recording::File(file) => {
+            Recording::File { file, layouts } => {
                 write(Sink::File(file.temp_path())).doing("writing the recording")?;
-                Ok(Some(file.commit().doing("writing the recording")?))
+                for (l, f) in &layouts {
+                    layout(*l, f.temp_path()).doing("writing the layout files")?;
+                }
+                let recording = Some(file.commit().doing("writing the recording")?);
+                let layouts = layouts
+                    .into_iter()
+                    .map(|(l, f)| Ok((l, f.commit().doing("writing the layout files")?)))
+                    .collect::<Result<Vec<_>, Failure>>()?;
+                Ok(Written { recording, layouts })
             }
             Recording::Viewer => {
                 write(Sink::Viewer).doing("sending the recording to the viewer")?;
-                Ok(None)
+                Ok(Written::default())
             }
         }
     }
+}
+
+/// Bytes a full-rate recording needs per output of each recorded signal: the value and its two
+/// times (f64 each) in the file, and as much again in memory while the run is kept.
+const FULL_RATE_BYTES_PER_POINT: u64 = 24;
+
+/// Refuses `--full-rate` up front when the recording of `sims` would not fit the free disk
+/// space beside the recording or the memory available, saying what it would need.
+pub fn check_full_rate(
+    sims: &[&geardyn::engine::Simulation],
+    recording: Option<&Recording>,
+) -> Result<(), Failure> {
+    let signals = geardyn::record::signal_fns().len() as u64;
+    let points: u64 = sims.iter().map(|s| s.output_count() as u64).sum::<u64>() * signals;
+    let bytes = points * FULL_RATE_BYTES_PER_POINT;
+    let gb = |b: u64| b as f64 / 1e9;
+    let memory = geardyn::files::available_memory_bytes();
+    let disk = match recording {
+        Some(Recording::File { file, .. }) => geardyn::files::free_disk_bytes(file.temp_path()),
+        _ => None,
+    };
+    // In memory the points are held once by the run and once more while a column is built.
+    if let Some(m) = memory.filter(|m| 2 * bytes > *m) {
+        return Err(Failure::bad_input(format!(
+            "--full-rate: the recording would hold {points} points, about {:.1} GB, and need \
+             {:.1} GB of memory while written; {:.1} GB is available. Drop --full-rate (the \
+             envelope keeps every peak), shorten --duration or raise --dt-tau",
+            gb(bytes),
+            gb(2 * bytes),
+            gb(m)
+        )));
+    }
+    if let Some(d) = disk.filter(|d| bytes > *d) {
+        return Err(Failure::bad_input(format!(
+            "--full-rate: the recording would be about {:.1} GB; {:.1} GB is free there. Drop \
+             --full-rate (the envelope keeps every peak), shorten --duration or save elsewhere",
+            gb(bytes),
+            gb(d)
+        )));
+    }
+    Ok(())
+}
+
+/// No layout files (the analyses' recordings have one layout).
+pub fn no_layouts(_: Layout, _: &Path) -> Result<(), RecordError> {
+    Ok(())
 }
 
 /// Writes a recording and says where it went.
@@ -276,7 +370,7 @@ pub fn record(
     recording: Recording,
     write: impl FnOnce(Sink<'_>) -> Result<(), RecordError>,
 ) -> Result<(), Failure> {
-    match recording.write(write)? {
+    match recording.write(write, no_layouts)?.recording {
         Some(p) => println!(
             "\nrecording: {} (open it with `rerun {}`)",
             p.display(),
@@ -285,6 +379,22 @@ pub fn record(
         None => println!("\nrecording sent to the Rerun viewer"),
     }
     Ok(())
+}
+
+/// Prints the layout files a recording wrote beside it.
+pub fn report_layouts(written: &Written) {
+    if written.recording.is_some() && !written.layouts.is_empty() {
+        let files: Vec<String> = written
+            .layouts
+            .iter()
+            .map(|(_, p)| p.display().to_string())
+            .collect();
+        println!(
+            "layouts: {} (open the recording, then drop one onto the viewer or open it with \
+             File > Open to switch; `--layout` records the recording in one)",
+            files.join(", "),
+        );
+    }
 }
 
 /// Where the recording goes when `--share DIR` is asked: `--save`'s path, or a temporary file
@@ -306,21 +416,27 @@ pub fn save_for_share(
     })
 }
 
-/// After a recording was written to `written`: with `--share DIR`, writes the web page folder
-/// and, when the recording was only a temporary file (no `--save`), removes it.
+/// After a recording was written: with `--share DIR`, writes the web page folder (with the
+/// layout files) and, when the recording was only a temporary file (no `--save`), removes it
+/// and them.
 pub fn share_written(
-    written: Option<&Path>,
+    written: &Written,
     save: &Option<PathBuf>,
     share: &Option<PathBuf>,
     title: &str,
 ) -> Result<(), Failure> {
-    let (Some(dir), Some(path)) = (share, written) else {
+    let (Some(dir), Some(path)) = (share, &written.recording) else {
         return Ok(());
     };
     let shared = geardyn::share::share(path, dir, title).doing("sharing the recording")?;
     super::share::report(&shared);
-    if save.is_none() && std::fs::remove_file(path).is_err() {
-        eprintln!("note: could not remove the temporary {}", path.display());
+    if save.is_none() {
+        let layouts = written.layouts.iter().map(|(_, p)| p.as_path());
+        for temp in std::iter::once(path.as_path()).chain(layouts) {
+            if std::fs::remove_file(temp).is_err() {
+                eprintln!("note: could not remove the temporary {}", temp.display());
+            }
+        }
     }
     Ok(())
 }
@@ -427,7 +543,7 @@ pub fn parse_grid(s: &str) -> Result<(usize, usize), Failure> {
 }
 
 /// `K/N`: shard K of N (1 ≤ K ≤ N).
-pub fn parse_shard(s: &str) -> Result<geardyn::analysis::vr::Shard, String> {
+pub fn parse_shard(s: &str) -> Result<geardyn::analysis::shard::Shard, String> {
     let fail = || format!("--shard {s}: use K/N with 1 <= K <= N, e.g. 2/4");
     let (k, n) = s.split_once('/').ok_or_else(fail)?;
     let index: usize = k.trim().parse().map_err(|_| fail())?;
@@ -435,7 +551,7 @@ pub fn parse_shard(s: &str) -> Result<geardyn::analysis::vr::Shard, String> {
     if index == 0 || index > count {
         return Err(fail());
     }
-    Ok(geardyn::analysis::vr::Shard { index, count })
+    Ok(geardyn::analysis::shard::Shard { index, count })
 }
 
 /// Values parsed with `FromStr` (clap's value parsers).

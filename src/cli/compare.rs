@@ -6,7 +6,7 @@ use clap::Args;
 
 use geardyn::analysis::receptance::LinearResponse;
 use geardyn::design::Design;
-use geardyn::engine::{Collected, collect};
+use geardyn::engine::Collected;
 use geardyn::model::Dof;
 use geardyn::prepare::Prepared;
 use geardyn::record::Arrangement;
@@ -54,7 +54,13 @@ pub fn run(a: CompareArgs) -> CliResult {
     let recording = Recording::reserve(
         &common::save_for_share(&a.run.save, &a.run.share)?,
         Some(&format!("geardyn-compare-{}.rrd", names.join("-"))),
-    )?;
+    )?
+    .map(Recording::with_layouts)
+    .transpose()?;
+    if a.run.full_rate {
+        let sims: Vec<_> = prepared.iter().map(|p| &p.simulation).collect();
+        common::check_full_rate(&sims, recording.as_ref())?;
+    }
     let stop = common::interrupt_flag();
     let start = Instant::now();
     // One thread per design: the runs are independent, so the results do not depend on it.
@@ -63,8 +69,8 @@ pub fn run(a: CompareArgs) -> CliResult {
             .iter()
             .map(|p| {
                 let stop = &stop;
-                let sim = &p.simulation;
-                s.spawn(move || collect(sim, Some(sim.series_stride()), None, stop))
+                let full_rate = a.run.full_rate;
+                s.spawn(move || p.collect_for_recording(None, stop, full_rate))
             })
             .collect();
         handles
@@ -92,8 +98,15 @@ pub fn run(a: CompareArgs) -> CliResult {
             .map(|(i, ((p, c), l))| p.recorded(c, i).with_linear_response(l))
             .collect();
         let title = format!("geardyn compare {}", names.join(" vs "));
-        let written = write_recording(recording, Arrangement::Compare, &runs, magnify, &title)?;
-        common::share_written(written.as_deref(), &a.run.save, &a.run.share, &title)?;
+        let written = write_recording(
+            recording,
+            Arrangement::Compare,
+            &runs,
+            magnify,
+            &title,
+            a.run.layout,
+        )?;
+        common::share_written(&written, &a.run.save, &a.run.share, &title)?;
     }
     Ok(common::finished(&collected.iter().collect::<Vec<_>>()))
 }

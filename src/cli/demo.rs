@@ -7,7 +7,7 @@ use clap::Args;
 
 use geardyn::analysis::demo::Demo;
 use geardyn::geometry::{PartMasses, build_machine};
-use geardyn::record::{CHAPTERS, DemoMachines, write_demo};
+use geardyn::record::{About, CHAPTERS, DemoMachines, Layout, write_demo, write_demo_layout};
 
 use super::common::{self, CliResult, Doing, Failure, Recording};
 
@@ -23,6 +23,12 @@ pub struct DemoArgs {
     /// Record only this chapter (1-7), e.g. to show one in class.
     #[arg(long)]
     pub chapter: Option<usize>,
+    /// The layout the recording opens in: standard, teacher (a larger 3D view and the story)
+    /// or engineer (every chapter's series, the lanes). A saved recording `X.rrd` also gets
+    /// `X.standard.rbl`, `X.teacher.rbl` and `X.engineer.rbl` beside it: drop one on the
+    /// viewer to switch.
+    #[arg(long, default_value = "standard", value_parser = common::parse_with::<Layout>)]
+    pub layout: Layout,
 }
 
 /// `geardyn demo`.
@@ -38,7 +44,9 @@ pub fn run(a: DemoArgs) -> CliResult {
     let recording = Recording::reserve(
         &common::save_for_share(&a.save, &a.share)?,
         Some("geardyn-demo.rrd"),
-    )?;
+    )?
+    .map(Recording::with_layouts)
+    .transpose()?;
     let start = std::time::Instant::now();
     let demo = Demo::compute(&PartMasses::BUILD).doing("computing the demo")?;
     let ordinary = build_machine(&demo.ordinary.design).doing("building the 3D parts")?;
@@ -48,9 +56,19 @@ pub fn run(a: DemoArgs) -> CliResult {
         lightweight: &lightweight,
     };
     let computed_s = start.elapsed().as_secs_f64();
+    let command = common::command_line();
+    let about = About {
+        title: "geardyn demo",
+        command: &command,
+        recording: "demo",
+        layout: a.layout,
+    };
     let written = match recording {
-        Some(r) => r.write(|sink| write_demo(sink, &demo, &machines, a.chapter))?,
-        None => None,
+        Some(r) => r.write(
+            |sink| write_demo(sink, &demo, &machines, a.chapter, &about),
+            |layout, path| write_demo_layout(path, layout, &machines),
+        )?,
+        None => common::Written::default(),
     };
     println!(
         "geardyn demo: computed in {computed_s:.1} s, recorded in {:.1} s",
@@ -68,15 +86,18 @@ pub fn run(a: DemoArgs) -> CliResult {
             c.end_s()
         );
     }
-    match (&written, &a.save, &a.share) {
+    match (&written.recording, &a.save, &a.share) {
         (Some(_), None, Some(_)) => {}
-        (Some(p), _, _) => println!(
-            "\nrecording: {} (open it with `rerun {}`)",
-            p.display(),
-            p.display()
-        ),
+        (Some(p), _, _) => {
+            println!(
+                "\nrecording: {} (open it with `rerun {}`)",
+                p.display(),
+                p.display()
+            );
+            common::report_layouts(&written);
+        }
         (None, _, _) => println!("\nrecording sent to the Rerun viewer"),
     }
-    common::share_written(written.as_deref(), &a.save, &a.share, "geardyn demo")?;
+    common::share_written(&written, &a.save, &a.share, "geardyn demo")?;
     Ok(ExitCode::SUCCESS)
 }

@@ -5,13 +5,16 @@
 mod args;
 mod box_response;
 mod campbell;
+mod catalogue;
 mod common;
 mod compare;
 mod demo;
 mod designs;
+mod merge;
 mod mesh_stiffness;
 mod modes;
 mod runup;
+mod shard;
 mod share;
 mod simulate;
 mod study;
@@ -73,6 +76,12 @@ pub enum Command {
     Share(share::ShareArgs),
     /// Serve a recording (or a shared folder) as a web page on this machine.
     Serve(share::ServeArgs),
+    /// Join the shards of a study (`vr-map --shard K/N --out DIR`) into the CSV and the
+    /// recording the whole run writes, after checking that they are one whole study.
+    Merge(merge::MergeArgs),
+    /// A folder of recordings as one table: what each is, its designs, load and key results
+    /// (from the recordings' properties).
+    Catalogue(catalogue::CatalogueArgs),
 }
 
 /// Parses the arguments, runs the command and turns a failure into its message and exit code.
@@ -95,6 +104,8 @@ pub fn main() -> ExitCode {
         Command::Campbell(a) => campbell::run(a),
         Command::Share(a) => share::run_share(a),
         Command::Serve(a) => share::run_serve(a),
+        Command::Catalogue(a) => catalogue::run(a),
+        Command::Merge(a) => merge::run(a),
     };
     result.unwrap_or_else(common::Failure::report)
 }

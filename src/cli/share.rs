@@ -45,14 +45,27 @@ pub fn report(shared: &Shared) {
         shared.bytes as f64 / 1e6,
         shared.dir.display()
     );
+    for l in &shared.layouts {
+        println!(
+            "  the {l} layout: {}?layout={l}",
+            shared.dir.join("index.html").display()
+        );
+    }
+}
+
+/// The recording's own title, else its file name.
+fn title_of(rrd: &Path) -> String {
+    geardyn::share::recorded_title(rrd).unwrap_or_else(|| {
+        rrd.file_stem().map_or_else(
+            || "geardyn recording".into(),
+            |s| s.to_string_lossy().into_owned(),
+        )
+    })
 }
 
 /// `geardyn share`.
 pub fn run_share(a: ShareArgs) -> CliResult {
-    let title = a.recording.file_stem().map_or_else(
-        || "geardyn recording".into(),
-        |s| s.to_string_lossy().into_owned(),
-    );
+    let title = title_of(&a.recording);
     let shared = share(&a.recording, &a.out, &title).doing("sharing the recording")?;
     report(&shared);
     Ok(ExitCode::SUCCESS)
@@ -71,11 +84,7 @@ pub fn run_serve(a: ServeArgs) -> CliResult {
         (None, a.what.clone())
     } else {
         let temp = std::env::temp_dir().join(format!("geardyn-serve-{}", std::process::id()));
-        let title = a.what.file_stem().map_or_else(
-            || "geardyn recording".into(),
-            |s| s.to_string_lossy().into_owned(),
-        );
-        share(&a.what, &temp, &title).doing("sharing the recording")?;
+        share(&a.what, &temp, &title_of(&a.what)).doing("sharing the recording")?;
         (Some(TempDir(temp.clone())), temp)
     };
     let listener = TcpListener::bind((a.bind.as_str(), a.port)).map_err(|e| {

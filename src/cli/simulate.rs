@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use clap::Args;
 
-use geardyn::engine::{CollectError, Collected, IntegratorKind, collect};
+use geardyn::engine::{CollectError, Collected, IntegratorKind};
 use geardyn::model::{Dof, ELEMENT_NAMES, StepPath};
 use geardyn::prepare::Prepared;
 use geardyn::record::{self, Arrangement, RecordedRun};
@@ -37,25 +37,29 @@ pub fn run(a: SimulateArgs) -> CliResult {
     let magnify = common::check_magnify(a.run.magnify)?;
     let prepared = Prepared::new(&design, a.run.options(a.every))?;
     common::print_warnings(&design, geardyn::engine::warnings(&prepared.simulation));
+    common::distinct_outputs(&[("--csv", &a.csv), ("--save", &a.run.save)])?;
     // Every output is reserved before the run, so a bad path fails in a second, not after it.
     let mut csv = common::csv_output(&a.csv)?;
     let recording = Recording::reserve(
         &common::save_for_share(&a.run.save, &a.run.share)?,
         Some(&format!("geardyn-{}.rrd", design.name())),
-    )?;
+    )?
+    .map(Recording::with_layouts)
+    .transpose()?;
+    if a.run.full_rate {
+        common::check_full_rate(&[&prepared.simulation], recording.as_ref())?;
+    }
     let stop = common::interrupt_flag();
     let start = Instant::now();
-    let sim = &prepared.simulation;
     if let Some(out) = csv.as_mut() {
         geardyn::csv::write_header(out.writer())
             .map_err(|e| out.error(e))
             .doing("writing the CSV")?;
     }
-    let result = collect(
-        sim,
-        Some(sim.series_stride()),
+    let result = prepared.collect_for_recording(
         csv.as_mut().map(|o| o.writer() as &mut dyn std::io::Write),
         &stop,
+        a.run.full_rate,
     );
     let collected = match (result, csv.as_ref()) {
         (Ok(c), _) => c,
@@ -82,8 +86,9 @@ pub fn run(a: SimulateArgs) -> CliResult {
             &[prepared.recorded(&collected, 0)],
             magnify,
             &title,
+            a.run.layout,
         )?;
-        common::share_written(written.as_deref(), &a.run.save, &a.run.share, &title)?;
+        common::share_written(&written, &a.run.save, &a.run.share, &title)?;
     }
     Ok(common::finished(&[&collected]))
 }
@@ -155,20 +160,33 @@ pub fn print_summary(name: &str, p: &Prepared, c: &Collected, seconds: f64) {
     print!("{}", contacts.to_terminal());
 }
 
-/// Writes the recording of `runs` (magnified `magnify` times, or automatically) and says where
-/// it went.
+/// Writes the recording of `runs` (magnified `magnify` times, or automatically) opening in
+/// `layout`, and its layout files, and says where they went.
 pub fn write_recording(
     recording: Recording,
     arrangement: Arrangement,
     runs: &[RecordedRun<'_>],
     magnify: Option<f64>,
     title: &str,
-) -> Result<Option<std::path::PathBuf>, Failure> {
+    layout: record::Layout,
+) -> Result<common::Written, Failure> {
     let magnify = magnify.unwrap_or_else(|| record::auto_magnification(runs));
     let start = Instant::now();
-    let written =
-        recording.write(|sink| record::write_recording(sink, arrangement, runs, magnify, title))?;
-    match &written {
+    let command = common::command_line();
+    let about = record::About {
+        title,
+        command: &command,
+        recording: match arrangement {
+            Arrangement::Single => "simulate",
+            Arrangement::Compare => "compare",
+        },
+        layout,
+    };
+    let written = recording.write(
+        |sink| record::write_recording(sink, arrangement, runs, magnify, &about),
+        |layout, path| record::write_recording_layout(path, layout, arrangement, runs, magnify),
+    )?;
+    match &written.recording {
         Some(path) => println!(
             "\nrecording: {} ({:.1} MB, {:.2} s; displacements ×{magnify} in 3D). Open it with `rerun {}`",
             path.display(),
@@ -178,5 +196,6 @@ pub fn write_recording(
         ),
         None => println!("\nrecording sent to the Rerun viewer (displacements ×{magnify} in 3D)"),
     }
+    common::report_layouts(&written);
     Ok(written)
 }

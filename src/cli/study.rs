@@ -7,15 +7,23 @@ use std::sync::atomic::AtomicBool;
 
 use clap::Args;
 
-use geardyn::analysis::study::{StudyResult, run_study, study_cases};
+use geardyn::analysis::study::{
+    CaseRun, StudyCase, StudyResult, case_simulation, run_study, study_cases,
+};
 use geardyn::design::{Design, Joint};
+use geardyn::engine::SimOptions;
 use geardyn::geometry::PartMasses;
 use geardyn::model::Dof;
 use geardyn::record::write_study;
+use geardyn::shards::ShardCase;
 use geardyn::table::{Cell, Column, Table};
 
-use super::args::AnalysisRunArgs;
+use super::args::{AnalysisRunArgs, ShardArgs};
 use super::common::{self, CliResult, Failure, Recording};
+use super::shard::{
+    check_cover, read_shards, same_study, say_if_empty, shard_in, skip_complete, study_key,
+    write_shard,
+};
 
 /// Which joints a study runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -58,13 +66,27 @@ pub struct StudyArgs {
     /// Write the amplitude table to this CSV.
     #[arg(long)]
     pub csv: Option<PathBuf>,
+    /// Sharding (for an array job).
+    #[command(flatten)]
+    pub shards: ShardArgs,
     /// Simulation options.
     #[command(flatten)]
     pub run: AnalysisRunArgs,
 }
 
-/// `geardyn study`.
-pub fn run(a: StudyArgs) -> CliResult {
+/// The command's name in shard files.
+pub const COMMAND: &str = "study";
+
+/// A study set up from its arguments: every case, the options, its key and title.
+struct Setup {
+    designs: Vec<Design>,
+    cases: Vec<StudyCase>,
+    options: SimOptions,
+    key: String,
+    title: String,
+}
+
+fn setup(a: &StudyArgs) -> Result<Setup, Failure> {
     let names: Vec<String> = match (&a.design, a.designs.is_empty()) {
         (Some(d), _) => vec![d.clone()],
         (None, false) => a.designs.clone(),
@@ -93,7 +115,18 @@ pub fn run(a: StudyArgs) -> CliResult {
             variation.as_ref(),
         )?);
     }
-    let csv = common::csv_output(&a.csv)?;
+    let options = a.run.options(0.05);
+    // The varied designs' own hashes cover the values; the joints and options are the rest.
+    let key = study_key(
+        cases.iter().map(|c| &c.design),
+        &format!(
+            "{:?};{options:?}",
+            cases
+                .iter()
+                .map(|c| (c.joint, c.varied.clone()))
+                .collect::<Vec<_>>()
+        ),
+    );
     let title = format!(
         "geardyn study {}{}",
         names.join(","),
@@ -102,10 +135,56 @@ pub fn run(a: StudyArgs) -> CliResult {
             .map(|v| format!(" --vary {v}"))
             .unwrap_or_default()
     );
-    let recording = Recording::reserve(&a.run.save, Some("geardyn-study.rrd"))?;
+    Ok(Setup {
+        designs,
+        cases,
+        options,
+        key,
+        title,
+    })
+}
+
+/// `geardyn study`.
+pub fn run(a: StudyArgs) -> CliResult {
+    let s = setup(&a)?;
+    let shard = shard_in(&a.shards)?;
+    let csv = common::csv_output(&a.csv)?;
+    // A shard saves a recording of its own cases only when asked to.
+    let default_name = shard.is_none().then_some("geardyn-study.rrd");
+    let recording = Recording::reserve(&a.run.save, default_name)?;
+    if skip_complete::<CaseRun>(&a.shards, shard, COMMAND, &s.key) {
+        return Ok(ExitCode::SUCCESS);
+    }
+    let taken: Vec<StudyCase> = s
+        .cases
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| shard.is_none_or(|k| k.takes(*i)))
+        .map(|(_, c)| c.clone())
+        .collect();
+    say_if_empty(shard, taken.len(), s.cases.len(), "cases");
     let stop = AtomicBool::new(false);
-    let results = run_study(&cases, a.run.options(0.05), &PartMasses::BUILD, &stop)?;
-    let tables = amplitude_tables(&results);
+    let results = run_study(&taken, s.options, &PartMasses::BUILD, &stop)?;
+    if let (Some(shard), Some(dir)) = (shard, &a.shards.out) {
+        let cases: Vec<ShardCase<CaseRun>> = results
+            .iter()
+            .zip(shard.cases(s.cases.len()))
+            .map(|(r, i)| (0, i, r.run()))
+            .collect();
+        write_shard(dir, COMMAND, s.key.clone(), &s.designs, shard, &cases)?;
+    }
+    write_outputs(&results, csv, recording, &s.title)
+}
+
+/// Prints the tables of `results` and writes their CSV and recording: what the whole run
+/// writes, and what `geardyn merge` writes from the shards.
+fn write_outputs(
+    results: &[StudyResult],
+    csv: Option<geardyn::files::TextOutput>,
+    recording: Option<Recording>,
+    title: &str,
+) -> CliResult {
+    let tables = amplitude_tables(results);
     let mut markdown = String::new();
     for t in &tables {
         println!();
@@ -113,13 +192,38 @@ pub fn run(a: StudyArgs) -> CliResult {
         markdown.push('\n');
         markdown.push_str(&t.to_markdown());
     }
-    common::write_table_csv(csv, &amplitude_csv(&results))?;
+    common::write_table_csv(csv, &amplitude_csv(results))?;
     if let Some(recording) = recording {
         common::record(recording, |sink| {
-            write_study(sink, &results, &markdown, &title)
+            write_study(sink, results, &markdown, title)
         })?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Sets up the study the shards of `dir` computed, reads their runs and writes the whole
+/// study's tables, CSV and recording; returns the cases merged.
+pub fn merge(
+    dir: &std::path::Path,
+    csv: Option<geardyn::files::TextOutput>,
+    recording: Option<Recording>,
+) -> Result<usize, Failure> {
+    let (manifest, a, runs) = read_shards::<StudyArgs, CaseRun>(dir, COMMAND)?;
+    let s = setup(&a)?;
+    same_study(dir, &manifest, &s.key)?;
+    let indices: Vec<usize> = runs.iter().map(|(_, i, _)| *i).collect();
+    check_cover(dir, "cases", &indices, 0..s.cases.len())?;
+    let results = s
+        .cases
+        .iter()
+        .zip(runs)
+        .map(|(case, (_, _, run))| {
+            let sim = case_simulation(case, s.options, &PartMasses::BUILD)?;
+            Ok(StudyResult::new(case.clone(), sim, run))
+        })
+        .collect::<Result<Vec<_>, geardyn::analysis::study::StudyError>>()?;
+    write_outputs(&results, csv, recording, &s.title)?;
+    Ok(results.len())
 }
 
 /// One number of a study case's coordinate.

@@ -14,7 +14,14 @@ use geardyn::model::{Dof, InitialCondition};
 use geardyn::record::{SpectrumRecord, write_sweep};
 use geardyn::table::{Column, Table};
 
-use super::common::{self, CliResult, Recording};
+use geardyn::shards::ShardCase;
+
+use super::args::ShardArgs;
+use super::common::{self, CliResult, Failure, Recording};
+use super::shard::{
+    check_cover, read_shards, same_study, say_if_empty, shard_in, skip_complete, study_key,
+    write_shard,
+};
 
 /// `geardyn sweep ...`
 #[derive(Debug, Args)]
@@ -60,6 +67,9 @@ pub struct SweepArgs {
     /// Save the Rerun recording here (.rrd).
     #[arg(long)]
     pub save: Option<PathBuf>,
+    /// Sharding (for an array job): the up and the down sweep are its cases.
+    #[command(flatten)]
+    pub shards: ShardArgs,
 }
 
 fn direction_name(d: Direction) -> &'static str {
@@ -104,8 +114,21 @@ fn curve_table(curves: &[SweepCurve]) -> Table {
     t
 }
 
-/// `geardyn sweep`.
-pub fn run(a: SweepArgs) -> CliResult {
+/// The command's name in shard files.
+pub const COMMAND: &str = "sweep";
+
+/// A sweep set up from its arguments.
+struct Setup {
+    design: geardyn::design::Design,
+    opts: SweepOptions,
+    joint: Joint,
+    at_rpm: f64,
+    /// The independent curves, in the whole run's order: a shard's cases.
+    directions: Vec<Direction>,
+    key: String,
+}
+
+fn setup(a: &SweepArgs) -> Result<Setup, Failure> {
     let design = common::load(&a.design)?;
     let base_rpm = design.params().load.input_speed_rpm;
     let speeds = match &a.speed_rpm {
@@ -126,20 +149,83 @@ pub fn run(a: SweepArgs) -> CliResult {
         series_at_rpm: Some(at_rpm),
         strobe: a.strobe,
     };
+    let directions = match a.direction {
+        Direction::Both => vec![Direction::Up, Direction::Down],
+        d => vec![d],
+    };
+    let key = study_key([&design], &format!("{opts:?}"));
+    Ok(Setup {
+        design,
+        opts,
+        joint,
+        at_rpm,
+        directions,
+        key,
+    })
+}
+
+/// `geardyn sweep`.
+pub fn run(a: SweepArgs) -> CliResult {
+    let s = setup(&a)?;
+    let shard = shard_in(&a.shards)?;
     let csv = common::csv_output(&a.csv)?;
-    let recording = Recording::reserve(
-        &a.save,
-        Some(&format!("geardyn-sweep-{}.rrd", design.name())),
-    )?;
+    let default_name = format!("geardyn-sweep-{}.rrd", s.design.name());
+    let recording = Recording::reserve(&a.save, shard.is_none().then_some(&*default_name))?;
+    if skip_complete::<SweepCurve>(&a.shards, shard, COMMAND, &s.key) {
+        return Ok(ExitCode::SUCCESS);
+    }
+    // A shard runs the directions it takes (the up and the down sweep are independent; each
+    // is sequential in speed).
+    let taken: Vec<(usize, Direction)> = s
+        .directions
+        .iter()
+        .copied()
+        .enumerate()
+        .filter(|(i, _)| shard.is_none_or(|k| k.takes(*i)))
+        .collect();
+    say_if_empty(shard, taken.len(), s.directions.len(), "directions");
     let start = std::time::Instant::now();
-    let curves = sweep(&design, &PartMasses::BUILD, &opts)?;
-    let dof = a.dof;
-    let table = curve_table(&curves);
+    let curves = match taken.as_slice() {
+        [] => Vec::new(),
+        [(_, d)] => sweep(
+            &s.design,
+            &PartMasses::BUILD,
+            &SweepOptions {
+                direction: *d,
+                ..s.opts.clone()
+            },
+        )?,
+        _ => sweep(&s.design, &PartMasses::BUILD, &s.opts)?,
+    };
     println!(
-        "{} ({joint} joint), {dof}: {:.2} s",
-        design.name(),
+        "{} ({} joint), {}: {:.2} s",
+        s.design.name(),
+        s.joint,
+        s.opts.dof,
         start.elapsed().as_secs_f64()
     );
+    if let (Some(shard), Some(dir)) = (shard, &a.shards.out) {
+        let cases: Vec<ShardCase<SweepCurve>> = taken
+            .iter()
+            .zip(&curves)
+            .map(|((i, _), c)| (0, *i, c.clone()))
+            .collect();
+        write_shard(dir, COMMAND, s.key.clone(), [&s.design], shard, &cases)?;
+    }
+    write_outputs(&a, &s, &curves, csv, recording)
+}
+
+/// Prints the table of `curves` and writes their CSV and recording: what the whole run
+/// writes, and what `geardyn merge` writes from the shards.
+fn write_outputs(
+    a: &SweepArgs,
+    s: &Setup,
+    curves: &[SweepCurve],
+    csv: Option<geardyn::files::TextOutput>,
+    recording: Option<Recording>,
+) -> CliResult {
+    let (design, joint, dof, at_rpm) = (&s.design, s.joint, a.dof, s.at_rpm);
+    let table = curve_table(curves);
     print!("{}", table.to_terminal());
     let md = format!(
         "{} ({joint} joint), DOF {dof}: each speed runs at least {} + {} stage-1 mesh periods \
@@ -190,8 +276,25 @@ pub fn run(a: SweepArgs) -> CliResult {
             .collect();
         let title = format!("geardyn sweep {}", design.name());
         common::record(recording, |sink| {
-            write_sweep(sink, &curves, dof, a.strobe, at_rpm, &spectra, &md, &title)
+            write_sweep(sink, curves, dof, a.strobe, at_rpm, &spectra, &md, &title)
         })?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Sets up the sweep the shards of `dir` computed, reads their curves and writes the whole
+/// sweep's table, CSV and recording; returns the curves merged.
+pub fn merge(
+    dir: &std::path::Path,
+    csv: Option<geardyn::files::TextOutput>,
+    recording: Option<Recording>,
+) -> Result<usize, Failure> {
+    let (manifest, a, cases) = read_shards::<SweepArgs, SweepCurve>(dir, COMMAND)?;
+    let s = setup(&a)?;
+    same_study(dir, &manifest, &s.key)?;
+    let indices: Vec<usize> = cases.iter().map(|(_, i, _)| *i).collect();
+    check_cover(dir, "directions", &indices, 0..s.directions.len())?;
+    let curves: Vec<SweepCurve> = cases.into_iter().map(|(_, _, c)| c).collect();
+    write_outputs(&a, &s, &curves, csv, recording)?;
+    Ok(curves.len())
 }

@@ -91,3 +91,16 @@ pub fn q_cells(c: &QCase) -> Vec<Cell> {
         c.runs.len().into(),
     ]
 }
+
+/// A Q study's key: a hash of the designs (their physics), their Q options and `rest` (what
+/// else defines the cases: a grid, a list of F_H).
+pub fn study_key(setups: &[(Design, VrSetup)], rest: &str) -> String {
+    let options: Vec<String> = setups
+        .iter()
+        .map(|(_, r)| format!("{:?}", r.options()))
+        .collect();
+    super::shard::study_key(
+        setups.iter().map(|(d, _)| d),
+        &format!("{};{rest}", options.join(";")),
+    )
+}

@@ -5,13 +5,20 @@ use std::process::ExitCode;
 
 use clap::Args;
 
+use geardyn::analysis::vr::QCase;
 use geardyn::analysis::vr::{QCurve, VrSetup, linspace};
+use geardyn::design::Design;
 use geardyn::record::{RecordedQCurve, design_color, notes_markdown, write_vr_recording};
+use geardyn::shards::ShardCase;
 use geardyn::table::{Cell, Column, Table};
 
-use super::args::QArgs;
+use super::args::{QArgs, ShardArgs};
 use super::common::{self, CliResult, Failure, Recording};
-use super::vr::{progress_bar, q_cells, q_columns, setups};
+use super::shard::{read_shards, same_study, shard_in, skip_complete, write_shard};
+use super::vr::{progress_bar, q_cells, q_columns, setups, study_key};
+
+/// The command's name in shard files.
+pub const COMMAND: &str = "vr-curve";
 
 /// `geardyn vr-curve ...`
 #[derive(Debug, Args)]
@@ -33,9 +40,17 @@ pub struct VrCurveArgs {
         allow_negative_numbers = true
     )]
     pub omega_l_rad_s: f64,
+    /// Sharding (for an array job).
+    #[command(flatten)]
+    pub shards: ShardArgs,
     /// Shared options.
     #[command(flatten)]
     pub q: QArgs,
+}
+
+/// What the cases of a curve study depend on besides the designs and their options.
+fn rest_of_key(a: &VrCurveArgs, f_high: &[f64]) -> String {
+    format!("{f_high:?}|{:?}|{:?}", a.omega_h_rad_s, a.omega_l_rad_s)
 }
 
 /// `MIN:MAX:COUNT` or `v1,v2,...`: the F_H values (N), finite and ≥ 0.
@@ -72,9 +87,20 @@ fn parse_f_high_list(s: &str) -> Result<Vec<f64>, Failure> {
 pub fn run(a: VrCurveArgs) -> CliResult {
     let f_high = parse_f_high_list(&a.f_high)?;
     let setups = setups(&a.q)?;
+    let shard = shard_in(&a.shards)?;
     let csv = common::csv_output(&a.q.csv)?;
     let recording = Recording::reserve(&a.q.save, None)?;
-    let bar = progress_bar(f_high.len() * setups.len());
+    let key = study_key(&setups, &rest_of_key(&a, &f_high));
+    if skip_complete::<QCase>(&a.shards, shard, COMMAND, &key) {
+        return Ok(ExitCode::SUCCESS);
+    }
+    // A shard computes its F_H values only (case i to shard i mod N + 1).
+    let mine: Vec<usize> = match shard {
+        Some(s) => s.cases(f_high.len()).collect(),
+        None => (0..f_high.len()).collect(),
+    };
+    let values: Vec<f64> = mine.iter().map(|&i| f_high[i]).collect();
+    let bar = progress_bar(values.len() * setups.len());
     let tick = || bar.inc(1);
     let mut curves = Vec::with_capacity(setups.len());
     for (design, setup) in &setups {
@@ -83,13 +109,46 @@ pub fn run(a: VrCurveArgs) -> CliResult {
             setup,
             a.omega_h_rad_s,
             a.omega_l_rad_s,
-            &f_high,
+            &values,
             Some(&tick),
         )
         .map_err(|e| Failure::from(e).context(design.origin.clone()))?;
         curves.push(c);
     }
     bar.finish_and_clear();
+    if let (Some(shard), Some(dir)) = (shard, &a.shards.out) {
+        let cases: Vec<ShardCase<QCase>> = curves
+            .iter()
+            .enumerate()
+            .flat_map(|(d, c)| {
+                mine.iter()
+                    .zip(&c.cases)
+                    .map(move |(&i, case)| (d, i, case.clone()))
+            })
+            .collect();
+        write_shard(
+            dir,
+            COMMAND,
+            key,
+            setups.iter().map(|(d, _)| d),
+            shard,
+            &cases,
+        )?;
+    }
+    write_outputs(&a, &setups, &values, &curves, csv, recording)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Prints the table of `curves` (computed at `f_high`) and writes their CSV and recording:
+/// what the whole run writes, and what `geardyn merge` writes from the shards.
+fn write_outputs(
+    a: &VrCurveArgs,
+    setups: &[(Design, VrSetup)],
+    f_high: &[f64],
+    curves: &[QCurve],
+    csv: Option<geardyn::files::TextOutput>,
+    recording: Option<Recording>,
+) -> Result<(), Failure> {
     let runs = a.q.ensemble;
     println!(
         "Q at ω_H = {} rad/s, ω_L = {} rad/s (F_L = {} N, {} joint, output {}{}):",
@@ -109,7 +168,7 @@ pub fn run(a: VrCurveArgs) -> CliResult {
     );
     // Shown: one column per design; the CSV: one row per design and F_H.
     let mut columns = vec![Column::fixed("F_H (N)", "f_high_n", 1)];
-    for (d, _) in &setups {
+    for (d, _) in setups {
         columns.push(if runs > 1 {
             Column::text(d.name(), d.name())
         } else {
@@ -119,7 +178,7 @@ pub fn run(a: VrCurveArgs) -> CliResult {
     let mut shown = Table::new(columns);
     for (i, f) in f_high.iter().enumerate() {
         let mut row: Vec<Cell> = vec![(*f).into()];
-        for c in &curves {
+        for c in curves {
             let k = &c.cases[i];
             row.push(if runs > 1 {
                 format!("{:.4} ± {:.4}", k.q(), k.q_std()).into()
@@ -138,7 +197,7 @@ pub fn run(a: VrCurveArgs) -> CliResult {
     ];
     columns.extend(q_columns());
     let mut table = Table::new(columns);
-    for ((design, _), c) in setups.iter().zip(&curves) {
+    for ((design, _), c) in setups.iter().zip(curves) {
         for k in &c.cases {
             let mut row = vec![
                 design.name().into(),
@@ -154,7 +213,7 @@ pub fn run(a: VrCurveArgs) -> CliResult {
     if let Some(recording) = recording {
         let recorded: Vec<RecordedQCurve<'_>> = setups
             .iter()
-            .zip(&curves)
+            .zip(curves)
             .enumerate()
             .map(|(i, ((d, _), curve))| RecordedQCurve {
                 design: d.name(),
@@ -172,5 +231,56 @@ pub fn run(a: VrCurveArgs) -> CliResult {
             write_vr_recording(sink, &[], &recorded, &notes, &title)
         })?;
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(())
+}
+
+/// Sets up the curve study the shards of `dir` computed, reads their results and writes the
+/// whole study's table, CSV and recording; returns the cases merged.
+pub fn merge(
+    dir: &std::path::Path,
+    csv: Option<geardyn::files::TextOutput>,
+    recording: Option<Recording>,
+) -> Result<usize, Failure> {
+    let (manifest, a, cases) = read_shards::<VrCurveArgs, QCase>(dir, COMMAND)?;
+    let f_high = parse_f_high_list(&a.f_high)?;
+    let setups = setups(&a.q)?;
+    same_study(
+        dir,
+        &manifest,
+        &study_key(&setups, &rest_of_key(&a, &f_high)),
+    )?;
+    let mut curves: Vec<QCurve> = setups
+        .iter()
+        .map(|_| QCurve {
+            omega_h_rad_s: a.omega_h_rad_s,
+            omega_l_rad_s: a.omega_l_rad_s,
+            cases: Vec::new(),
+        })
+        .collect();
+    let mut seen: Vec<Vec<usize>> = vec![Vec::new(); setups.len()];
+    for (d, i, case) in cases {
+        let (Some(curve), Some(seen)) = (curves.get_mut(d), seen.get_mut(d)) else {
+            return Err(Failure::bad_input(format!(
+                "{}: a shard holds design {d}",
+                dir.display()
+            )));
+        };
+        curve.cases.push(case);
+        seen.push(i);
+    }
+    for (s, (design, _)) in seen.iter().zip(&setups) {
+        if *s != (0..f_high.len()).collect::<Vec<_>>() {
+            return Err(Failure::bad_input(format!(
+                "{}: the shards hold {} of {}'s {} F_H values, some twice or none; run the \
+                 shards again",
+                dir.display(),
+                s.len(),
+                design.name(),
+                f_high.len()
+            )));
+        }
+    }
+    let total = curves.iter().map(|c| c.cases.len()).sum();
+    write_outputs(&a, &setups, &f_high, &curves, csv, recording)?;
+    Ok(total)
 }

@@ -1,18 +1,26 @@
 //! `geardyn vr-map`: vibrational resonance, Q over a (ω_H, ω_L) grid per design (MODEL.md 8,
-//! the paper's Formula 13), in shards for a cluster.
+//! the paper's Formula 13), whole or as one array task's shard of it (`geardyn merge` joins
+//! the shards).
 
 use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Args;
 
-use geardyn::analysis::vr::{QGrid, QMap, Shard, VrSetup};
+use geardyn::analysis::vr::QCase;
+use geardyn::analysis::vr::{QGrid, QMap, VrSetup};
+use geardyn::design::Design;
 use geardyn::record::{RecordedQMap, notes_markdown, write_vr_recording};
+use geardyn::shards::ShardCase;
 use geardyn::table::{Column, Table};
 
-use super::args::QArgs;
+use super::args::{QArgs, ShardArgs};
 use super::common::{self, CliResult, Failure, Recording};
+use super::shard::{read_shards, same_study, shard_in, skip_complete, write_shard};
 use super::vr::{progress_bar, q_cells, q_columns, setups};
+
+/// The command's name in shard files.
+pub const COMMAND: &str = "vr-map";
 
 /// `geardyn vr-map ...`
 #[derive(Debug, Args)]
@@ -33,39 +41,56 @@ pub struct VrMapArgs {
         allow_negative_numbers = true
     )]
     pub f_high_n: f64,
-    /// Compute only shard K of N (contiguous blocks of cells, designs in order): the shards'
-    /// CSVs concatenate (after their headers) into the whole map's CSV.
-    #[arg(long, default_value = "1/1", value_parser = common::parse_shard)]
-    pub shard: Shard,
+    /// Sharding (for an array job).
+    #[command(flatten)]
+    pub shards: ShardArgs,
     /// Shared options.
     #[command(flatten)]
     pub q: QArgs,
 }
 
-/// `geardyn vr-map`.
-pub fn run(a: VrMapArgs) -> CliResult {
+/// The study's key: a hash of the designs (their physics), the grid and the Q options.
+pub fn study_key(setups: &[(Design, VrSetup)], grid: &QGrid) -> String {
+    super::vr::study_key(setups, &format!("{grid:?}"))
+}
+
+/// The grid of `a`.
+pub fn grid_of(a: &VrMapArgs) -> Result<QGrid, Failure> {
     let (n_h, n_l) = common::parse_grid(&a.grid)?;
-    let grid = QGrid::new(
+    Ok(QGrid::new(
         common::parse_range("--omega-h", &a.omega_h, "rad/s")?,
         common::parse_range("--omega-l", &a.omega_l, "rad/s")?,
         n_h,
         n_l,
         a.f_high_n,
-    )?;
+    )?)
+}
+
+/// `geardyn vr-map`.
+pub fn run(a: VrMapArgs) -> CliResult {
+    let grid = grid_of(&a)?;
     let setups = setups(&a.q)?;
+    let shard = shard_in(&a.shards)?;
     // Every output is reserved before the runs, so a bad path fails at once.
     let csv = common::csv_output(&a.q.csv)?;
     let recording = Recording::reserve(&a.q.save, None)?;
-    let ranges = a.shard.ranges_per_design(setups.len(), grid.cells());
-    let total: usize = ranges.iter().map(|r| r.len()).sum();
+    let key = study_key(&setups, &grid);
+    if skip_complete::<QCase>(&a.shards, shard, COMMAND, &key) {
+        return Ok(ExitCode::SUCCESS);
+    }
+    let cells: Vec<usize> = match shard {
+        Some(s) => s.cases(grid.cells()).collect(),
+        None => (0..grid.cells()).collect(),
+    };
+    let total = cells.len() * setups.len();
     let bar = progress_bar(total);
     let tick = || bar.inc(1);
     let start = Instant::now();
     let mut maps = Vec::with_capacity(setups.len());
-    for ((design, setup), range) in setups.iter().zip(&ranges) {
+    for (design, setup) in &setups {
         bar.set_message(design.name().to_string());
         let t = Instant::now();
-        let map = QMap::compute(setup, &grid, range.clone(), Some(&tick))
+        let map = QMap::compute(setup, &grid, cells.iter().copied(), Some(&tick))
             .map_err(|e| Failure::from(e).context(design.origin.clone()))?;
         bar.suspend(|| {
             print!(
@@ -88,12 +113,43 @@ pub fn run(a: VrMapArgs) -> CliResult {
     }
     bar.finish_and_clear();
     println!(
-        "{total} cells (shard {}/{}) in {:.2} s on {} threads",
-        a.shard.index,
-        a.shard.count,
+        "{total} cells{} in {:.2} s on {} threads",
+        shard.map_or_else(String::new, |s| format!(" (shard {s})")),
         start.elapsed().as_secs_f64(),
         rayon::current_num_threads()
     );
+    if let (Some(shard), Some(dir)) = (shard, &a.shards.out) {
+        let cases: Vec<ShardCase<QCase>> = maps
+            .iter()
+            .enumerate()
+            .flat_map(|(d, m)| {
+                m.cells
+                    .iter()
+                    .zip(&m.cases)
+                    .map(move |(&c, case)| (d, c, case.clone()))
+            })
+            .collect();
+        write_shard(
+            dir,
+            COMMAND,
+            key,
+            setups.iter().map(|(d, _)| d),
+            shard,
+            &cases,
+        )?;
+    }
+    write_outputs(&setups, maps, csv, recording)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Writes the table of `maps` to `csv` and their recording: what the whole run writes, and
+/// what `geardyn merge` writes from the shards.
+pub fn write_outputs(
+    setups: &[(Design, VrSetup)],
+    maps: Vec<QMap>,
+    csv: Option<geardyn::files::TextOutput>,
+    recording: Option<Recording>,
+) -> Result<(), Failure> {
     let mut columns = vec![
         Column::text("design", "design"),
         Column::fixed("ω_H (rad/s)", "omega_h_rad_s", 1),
@@ -132,5 +188,48 @@ pub fn run(a: VrMapArgs) -> CliResult {
             write_vr_recording(sink, &recorded, &[], &notes, &title)
         })?;
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(())
+}
+
+/// Sets up the study the shards of `dir` computed, reads their results and writes the whole
+/// study's CSV and recording.
+pub fn merge(
+    dir: &std::path::Path,
+    csv: Option<geardyn::files::TextOutput>,
+    recording: Option<Recording>,
+) -> Result<usize, Failure> {
+    let (manifest, again, cases) = read_shards::<VrMapArgs, QCase>(dir, COMMAND)?;
+    let grid = grid_of(&again)?;
+    let setups = setups(&again.q)?;
+    same_study(dir, &manifest, &study_key(&setups, &grid))?;
+    let mut maps: Vec<QMap> = setups
+        .iter()
+        .map(|_| QMap {
+            grid: grid.clone(),
+            cells: Vec::new(),
+            cases: Vec::new(),
+        })
+        .collect();
+    for (d, c, case) in cases {
+        let map = maps.get_mut(d).ok_or_else(|| {
+            Failure::bad_input(format!("{}: a shard holds design {d}", dir.display()))
+        })?;
+        map.cells.push(c);
+        map.cases.push(case);
+    }
+    for (map, (design, _)) in maps.iter().zip(&setups) {
+        if map.cells != (0..grid.cells()).collect::<Vec<_>>() {
+            return Err(Failure::bad_input(format!(
+                "{}: the shards hold {} of {design}'s {} cells, some twice or none; run the \
+                 shards again",
+                dir.display(),
+                map.cells.len(),
+                grid.cells(),
+                design = design.name()
+            )));
+        }
+    }
+    let total = maps.iter().map(|m| m.cases.len()).sum();
+    write_outputs(&setups, maps, csv, recording)?;
+    Ok(total)
 }

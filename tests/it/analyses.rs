@@ -380,19 +380,10 @@ fn vary_reaches_every_key_and_names_it_in_errors() {
 
 /// The entity paths of the single recording in `path`.
 fn entities(path: &Path) -> Vec<String> {
-    use rerun::ChunkStoreConfig;
-    use rerun::dataframe::QueryEngine;
-    let engines = QueryEngine::from_rrd_filepath(&ChunkStoreConfig::DEFAULT, path)
-        .unwrap_or_else(|e| panic!("{} loads: {e:#}", path.display()));
-    let recs: Vec<_> = engines
+    crate::common::rrd::RawFile::read(path)
+        .recording()
+        .entities()
         .into_iter()
-        .filter(|(id, _)| id.is_recording())
-        .collect();
-    assert_eq!(recs.len(), 1, "one recording");
-    recs[0]
-        .1
-        .iter_entity_paths_sorted(&"/**".parse().expect("a filter"))
-        .map(|e| e.to_string())
         .collect()
 }
 

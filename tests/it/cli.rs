@@ -34,6 +34,20 @@ fn simulate(dir: &Path, design: &str, extra: &[&str]) -> Run {
     geardyn_in(dir, &args)
 }
 
+/// What `--save x.rrd` writes: the recording and its three layout files.
+const RECORDING_FILES: [&str; 4] = ["x.engineer.rbl", "x.rrd", "x.standard.rbl", "x.teacher.rbl"];
+
+/// `others` and the recording's files, sorted.
+fn with_recording(others: &[&str]) -> Vec<String> {
+    let mut all: Vec<String> = others
+        .iter()
+        .chain(&RECORDING_FILES)
+        .map(|s| s.to_string())
+        .collect();
+    all.sort();
+    all
+}
+
 /// The names of the entries of `dir`, sorted.
 fn entries(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
@@ -417,7 +431,7 @@ fn simulate_csv_has_one_row_per_step_and_a_summary() {
     assert!(dir.path().join("x.rrd").is_file(), "the recording is saved");
     assert_eq!(
         entries(dir.path()),
-        ["out.csv", "x.rrd"],
+        with_recording(&["out.csv"]),
         "no partial files"
     );
 }
@@ -703,7 +717,7 @@ fn compare_two_designs_prints_both_summaries() {
         "the built-in designs give no warning:\n{}",
         run.stderr
     );
-    assert_eq!(entries(dir.path()), ["x.rrd"]);
+    assert_eq!(entries(dir.path()), RECORDING_FILES);
 }
 
 /// `--integrator dopri5` runs and prints the summary table.
@@ -718,7 +732,7 @@ fn dopri5_runs_and_prints_a_summary() {
         "summary",
     );
     assert_has(&run.stdout, "peak-peak um", "summary table");
-    assert_eq!(entries(dir.path()), ["x.rrd"]);
+    assert_eq!(entries(dir.path()), RECORDING_FILES);
 }
 
 /// Other bad options and names exit 2 with a message naming the option or value.
@@ -808,7 +822,7 @@ fn existing_output_is_replaced_only_by_a_complete_file() {
     let (header, rows) = read_csv(&csv);
     assert!(header.starts_with(CSV_FIRST_COLUMNS), "{header}");
     assert_eq!(rows.len(), steps("ordinary", 0.01) / 10 + 1);
-    assert_eq!(entries(dir.path()), ["out.csv", "x.rrd"]);
+    assert_eq!(entries(dir.path()), with_recording(&["out.csv"]));
 }
 
 /// An error message says each thing once: the geometry, option and output-path messages are not
@@ -887,7 +901,7 @@ fn suspicious_design_warns_with_location_and_still_runs() {
         "light-load (flexible joint, Rk4",
         "the run went on",
     );
-    assert_eq!(entries(dir.path()), ["light.toml", "x.rrd"]);
+    assert_eq!(entries(dir.path()), with_recording(&["light.toml"]));
 
     let save = dir.path().join("c.rrd");
     let run = geardyn_in(
@@ -939,4 +953,66 @@ fn coarse_dt_tau_warns_and_still_runs() {
         "ordinary (flexible joint, Rk4",
         "the run went on",
     );
+}
+
+/// Two outputs of one run on one path are refused before the run (exit 2), however the path is
+/// written, and nothing is left behind: the second would overwrite the first.
+#[test]
+fn two_outputs_on_one_path_are_refused() {
+    let dir = tempdir();
+    for (csv, save) in [
+        ("x.rrd", "x.rrd"),
+        ("./x.rrd", "x.rrd"),
+        ("x.teacher.rbl", "x.rrd"),
+    ] {
+        let run = geardyn_in(
+            dir.path(),
+            &[
+                "simulate",
+                "--design",
+                "ordinary",
+                "--duration",
+                "0.001",
+                "--csv",
+                csv,
+                "--save",
+                save,
+            ],
+        );
+        assert_exit(&run, 2, &format!("--csv {csv} --save {save}"));
+        assert_has(
+            &run.stderr,
+            "own path",
+            &format!("--csv {csv} --save {save}"),
+        );
+        assert!(entries(dir.path()).is_empty(), "{:?}", entries(dir.path()));
+    }
+}
+
+/// `--full-rate` for a run whose recording could not fit this machine is refused before the
+/// run, with the size it would need, and leaves nothing behind.
+#[test]
+fn full_rate_too_large_is_refused_up_front() {
+    let dir = tempdir();
+    let run = geardyn_in(
+        dir.path(),
+        &[
+            "simulate",
+            "--design",
+            "ordinary",
+            "--duration",
+            "100",
+            "--full-rate",
+            "--save",
+            "x.rrd",
+        ],
+    );
+    assert_exit(&run, 2, "--full-rate --duration 100");
+    assert_has(
+        &run.stderr,
+        "--full-rate: the recording would",
+        "names the flag",
+    );
+    assert_has(&run.stderr, "GB", "says the size");
+    assert!(entries(dir.path()).is_empty(), "{:?}", entries(dir.path()));
 }

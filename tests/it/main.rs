@@ -7,11 +7,13 @@
 mod common;
 
 mod analyses;
+mod catalogue;
 mod cli;
 mod demo;
 mod derived;
 mod designs;
 mod examples;
+mod layouts;
 mod mesh_stiffness;
 mod model_checks;
 mod paper_claims;
@@ -20,6 +22,7 @@ mod reproducible;
 mod resonance;
 mod robustness;
 mod runup;
+mod shards;
 mod share;
 mod solver_reference;
 mod step_reference;

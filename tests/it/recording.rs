@@ -1,5 +1,5 @@
 //! Saved recordings read back: the `.rrd` files written by `geardyn simulate` and
-//! `geardyn compare` are decoded (raw chunks, and through Rerun's dataframe API) and checked
+//! `geardyn compare` are decoded (raw chunks, with Rerun's own decoder) and checked
 //! against the simulation that produced them and against the CSV of the same run.
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -10,11 +10,11 @@ use geardyn::design::Design;
 use geardyn::engine::SimOptions;
 use geardyn::geometry::{Body, Machine};
 use geardyn::prepare::Prepared;
-use rerun::dataframe::{QueryEngine, QueryExpression, SparseFillStrategy, TimelineName};
+use rerun::StoreKind;
+use rerun::TimelineName;
 use rerun::external::arrow::array::{Array, ArrayData, AsArray};
-use rerun::external::arrow::datatypes::{DurationNanosecondType, Float32Type, Float64Type};
+use rerun::external::arrow::datatypes::{Float32Type, Float64Type};
 use rerun::log::Chunk;
-use rerun::{ChunkStoreConfig, StoreKind};
 
 use crate::common::cli::{geardyn, geardyn_ok};
 use crate::common::rrd::{RawFile, RawStore, has_component};
@@ -45,14 +45,14 @@ fn dir_listing(dir: &Path) -> BTreeSet<String> {
 struct Expected {
     /// Outputs of the run (CSV rows with `--every 1`).
     outputs: usize,
-    /// Every how many outputs a series sample is kept.
-    series_stride: usize,
-    /// Series samples (rows of each `/{d}/series/...` entity).
-    samples: usize,
-    /// Every how many samples a transform is logged (as in `src/cli/run.rs`).
-    motion_stride: usize,
-    /// Rows of each body transform.
+    /// Every how many outputs a frame of the 3D motion is kept (about 4000 frames a run).
+    frame_stride: usize,
+    /// Rows of each body transform: outputs 0, stride, 2·stride, ...
     transforms: usize,
+    /// Outputs per bucket of the series' min/max envelope (at most 16 384 buckets a run).
+    bucket_outputs: usize,
+    /// Buckets of the envelope: each series has one or two points per bucket.
+    buckets: usize,
 }
 
 /// Prepares `design` with the CLI's default options and `duration_s`.
@@ -67,16 +67,15 @@ fn prepared(design: &str, duration_s: f64) -> Prepared {
 
 fn expected(p: &Prepared) -> Expected {
     let outputs = p.simulation.output_count();
-    let series_stride = p.simulation.series_stride();
+    let frame_stride = outputs.div_ceil(4000).max(1);
+    let bucket_outputs = outputs.div_ceil(16_384).max(1);
     // Outputs k = 0, 1, ..., outputs - 1 are kept when k % stride == 0.
-    let samples = outputs.div_ceil(series_stride);
-    let motion_stride = samples.div_ceil(4000).max(1);
     Expected {
         outputs,
-        series_stride,
-        samples,
-        motion_stride,
-        transforms: samples.div_ceil(motion_stride),
+        frame_stride,
+        transforms: outputs.div_ceil(frame_stride),
+        bucket_outputs,
+        buckets: outputs.div_ceil(bucket_outputs),
     }
 }
 
@@ -187,68 +186,6 @@ fn raw_transforms(store: &RawStore, entity: &str) -> Vec<Frame> {
     rows
 }
 
-/// The store ids of a file as `QueryEngine::from_rrd_filepath` loads them.
-fn engines(path: &Path) -> BTreeMap<rerun::StoreId, QueryEngine<rerun::dataframe::StorageEngine>> {
-    QueryEngine::from_rrd_filepath(&ChunkStoreConfig::DEFAULT, path)
-        .unwrap_or_else(|e| panic!("{} loads: {e:#}", path.display()))
-}
-
-fn recording_engine(path: &Path) -> QueryEngine<rerun::dataframe::StorageEngine> {
-    let mut recs: Vec<_> = engines(path)
-        .into_iter()
-        .filter(|(id, _)| id.is_recording())
-        .map(|(_, e)| e)
-        .collect();
-    assert_eq!(recs.len(), 1, "expected exactly one recording store");
-    recs.pop().expect("one recording")
-}
-
-/// `(sim_time ns, tau ns, value)` of a scalar series, through the dataframe API on `sim_time`.
-fn dataframe_series(
-    engine: &QueryEngine<rerun::dataframe::StorageEngine>,
-    entity: &str,
-) -> Vec<(i64, i64, f64)> {
-    let filter = entity.parse().expect("an entity path filter");
-    let query = QueryExpression {
-        filtered_index: Some(TimelineName::from("sim_time")),
-        view_contents: Some(
-            engine
-                .iter_entity_paths_sorted(&filter)
-                .map(|e| (e, None))
-                .collect(),
-        ),
-        sparse_fill_strategy: SparseFillStrategy::None,
-        ..Default::default()
-    };
-    let column = format!("{entity}:Scalars:scalars");
-    let mut handle = engine.query(query);
-    let mut rows = Vec::new();
-    for batch in handle.batch_iter() {
-        let t = batch
-            .column_by_name("sim_time")
-            .expect("a sim_time column")
-            .as_primitive::<DurationNanosecondType>()
-            .clone();
-        let tau = batch
-            .column_by_name("tau")
-            .expect("a tau column")
-            .as_primitive::<DurationNanosecondType>()
-            .clone();
-        let values = batch
-            .column_by_name(&column)
-            .unwrap_or_else(|| panic!("a {column} column"))
-            .as_list::<i32>()
-            .clone();
-        for i in 0..batch.num_rows() {
-            let cell = values.value(i);
-            let v = cell.as_primitive::<Float64Type>();
-            assert_eq!(v.len(), 1, "{entity}: one scalar per row");
-            rows.push((t.value(i), tau.value(i), v.value(0)));
-        }
-    }
-    rows
-}
-
 // ---------------------------------------------------------------- CSV
 
 /// The CSV of a run: header names and rows of numbers.
@@ -309,9 +246,8 @@ fn check_design(store: &RawStore, d: &str, p: &Prepared, e: &Expected) {
         assert_eq!(
             store.temporal_rows(&path),
             e.transforms,
-            "{path}: transform rows (samples {}, motion stride {})",
-            e.samples,
-            e.motion_stride
+            "{path}: transform rows (frame stride {})",
+            e.frame_stride
         );
     }
     let meshes = mesh_paths(d, &p.machine);
@@ -363,7 +299,16 @@ fn check_design(store: &RawStore, d: &str, p: &Prepared, e: &Expected) {
             statics.len() == 1 && has_component(statics[0], "SeriesLines:"),
             "{path}: one static SeriesLines chunk expected"
         );
-        assert_eq!(store.temporal_rows(&path), e.samples, "{path}: series rows");
+        let rows = store.temporal_rows(&path);
+        if e.bucket_outputs == 1 {
+            assert_eq!(rows, e.outputs, "{path}: every output");
+        } else {
+            assert!(
+                (e.buckets..=2 * e.buckets).contains(&rows),
+                "{path}: {rows} rows for {} buckets",
+                e.buckets
+            );
+        }
     }
 }
 
@@ -420,25 +365,19 @@ fn simulate_recording_has_every_entity_with_the_right_row_counts() {
         .iter()
         .filter_map(|p| p.split('/').nth(1).map(str::to_owned))
         .collect();
-    let want: BTreeSet<String> = ["", "__properties", "notes", "ordinary"]
+    let want: BTreeSet<String> = ["", "__properties", "guide", "notes", "ordinary"]
         .map(String::from)
         .into();
     assert_eq!(roots, want, "top-level entities");
     eprintln!(
-        "simulate 0.002 s: {} outputs, series stride {}, {} samples, motion stride {}, \
-         {} transform rows, {} chunks, {} bytes",
-        e.outputs,
-        e.series_stride,
-        e.samples,
-        e.motion_stride,
-        e.transforms,
+        "simulate 0.002 s: {e:?}, {} chunks, {} bytes",
         store.chunks.len(),
         std::fs::metadata(&rrd).expect("the file exists").len()
     );
 }
 
-/// With more than 4000 series samples the transforms are thinned by the motion stride (here
-/// 2): each body gets ceil(samples / stride) rows while every series keeps every sample.
+/// A longer run keeps about 4000 frames of motion (every `frame_stride`-th output) and the
+/// series' envelope in at most 16 384 buckets.
 #[test]
 fn long_run_thins_transforms_by_the_motion_stride() {
     let dir = tempfile::tempdir().expect("a temporary folder");
@@ -454,77 +393,134 @@ fn long_run_thins_transforms_by_the_motion_stride() {
     ]);
     let p = prepared("ordinary", 0.016);
     let e = expected(&p);
-    assert!(e.motion_stride > 1, "the run must be long enough: {e:?}");
+    assert!(
+        e.frame_stride > 1 && e.bucket_outputs > 1,
+        "the run must be long enough: {e:?}"
+    );
     let raw = RawFile::read(&rrd);
     check_design(raw.recording(), "ordinary", &p, &e);
+    // The recording states its rates, and they are the file's.
+    let props = &geardyn::record::read_properties(&rrd).expect("properties")["design_ordinary"];
+    let number = |k: &str| match props.get(k) {
+        Some(geardyn::record::PropertyValue::Number(x)) => *x,
+        other => panic!("{k}: {other:?}"),
+    };
+    assert_eq!(number("series_bucket_outputs"), e.bucket_outputs as f64);
+    let spacing_s = p.simulation.options().dt_tau / p.model().physical.omega_n_rad_s();
+    let frames = raw_transforms(raw.recording(), &body_path("ordinary", Body::Housing));
+    let frame_s = (frames[1].0 - frames[0].0) as f64 * 1e-9;
+    assert!(
+        (number("motion_frame_s") - frame_s).abs() < 1e-9,
+        "{frame_s}"
+    );
+    assert!((number("motion_frame_s") - e.frame_stride as f64 * spacing_s).abs() < 1e-15);
+    assert!((number("series_bucket_s") - e.bucket_outputs as f64 * spacing_s).abs() < 1e-15);
     eprintln!(
         "simulate 0.016 s: {e:?}, {} bytes",
         std::fs::metadata(&rrd).expect("the file exists").len()
     );
 }
 
-/// The series x5 and δ1 read back through the dataframe API equal the CSV of the same run at
-/// every recorded `sim_time`, bit for bit, and their `tau` timeline is the CSV's τ; the
-/// recorded rows are the CSV rows 0, stride, 2·stride, ...
+/// The series read back from the file are the min/max envelope of the full-rate signal (the
+/// CSV of the same run, every output): in each bucket of `bucket_outputs` consecutive outputs,
+/// the bucket's smallest and largest value at their own `sim_time` and `tau`, in time order
+/// (one point when they coincide). So every extremum of the run is in the recording: for the
+/// signals of the state (displacements, mesh deflections) bit for bit, for the forces within
+/// 1e-12 (their stiffness comes from the phasor sweep, as the steps' does, not from cosines).
 #[test]
-fn series_values_equal_the_csv_of_the_same_run() {
+fn series_keep_every_extremum_of_the_full_rate_signal() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let (rrd, csv) = simulate(dir.path(), "run", "0.002");
     let csv = Csv::read(&csv);
-    let stride = prepared("ordinary", 0.002).simulation.series_stride();
+    let e = expected(&prepared("ordinary", 0.002));
+    assert!(e.bucket_outputs > 1, "the run must be long enough: {e:?}");
+    assert_eq!(csv.rows.len(), e.outputs);
     let (t_col, tau_col) = (csv.column("t_s"), csv.column("tau"));
-    let by_time: BTreeMap<i64, usize> = csv
-        .rows
-        .iter()
-        .enumerate()
-        .map(|(i, r)| (nanos(r[t_col]), i))
-        .collect();
-    assert_eq!(
-        by_time.len(),
-        csv.rows.len(),
-        "CSV times are distinct in ns"
-    );
-
-    let engine = recording_engine(&rrd);
     let raw = RawFile::read(&rrd);
-    for (signal, column) in [
-        ("displacement/x5", "x5_m"),
-        ("mesh_deflection/delta1", "delta1_m"),
+    for (signal, column, tolerance) in [
+        ("displacement/x5", "x5_m", 0.0),
+        ("mesh_deflection/delta1", "delta1_m", 0.0),
+        ("displacement/x2", "x2_m", 0.0),
+        ("mesh_force/mesh1", "mesh1_force_n", 1e-12),
+        ("bearing_force/bearing2", "bearing2_force_n", 1e-12),
     ] {
         let entity = format!("/ordinary/series/{signal}");
         let col = csv.column(column);
-        let rows = dataframe_series(&engine, &entity);
-        assert_eq!(
-            rows.len(),
-            csv.rows.len().div_ceil(stride),
-            "{entity}: rows"
-        );
-        for (j, &(t_ns, tau_ns, v)) in rows.iter().enumerate() {
-            let i = *by_time
-                .get(&t_ns)
-                .unwrap_or_else(|| panic!("{entity}: sim_time {t_ns} ns is no CSV time"));
-            assert_eq!(i, j * stride, "{entity}: row {j} is CSV row {i}");
-            let want = csv.rows[i][col];
+        let recorded = raw_series(raw.recording(), &entity);
+        let mut want: Vec<(i64, i64, f64)> = Vec::new();
+        for bucket in csv.rows.chunks(e.bucket_outputs) {
+            // The first occurrence of the minimum and of the maximum.
+            let (mut lo, mut hi) = (0, 0);
+            for (i, r) in bucket.iter().enumerate() {
+                if r[col] < bucket[lo][col] {
+                    lo = i;
+                }
+                if r[col] > bucket[hi][col] {
+                    hi = i;
+                }
+            }
+            let point = |i: usize| {
+                let r = &bucket[i];
+                (nanos(r[t_col]), nanos(r[tau_col]), r[col])
+            };
+            want.push(point(lo.min(hi)));
+            if lo != hi {
+                want.push(point(lo.max(hi)));
+            }
+        }
+        assert_eq!(recorded.len(), want.len(), "{entity}: points");
+        for (got, want) in recorded.iter().zip(&want) {
+            let v = f64::from_bits(got.2);
+            assert_eq!((got.0, got.1), (want.0, want.1), "{entity}: where");
+            let scale = want.2.abs().max(1e-300);
             assert!(
-                v.to_bits() == want.to_bits(),
-                "{entity} at t = {} s: recorded {v:e}, CSV {want:e}",
-                csv.rows[i][t_col]
-            );
-            assert_eq!(
-                tau_ns,
-                nanos(csv.rows[i][tau_col]),
-                "{entity}: tau of row {j}"
+                (v - want.2).abs() <= tolerance * scale,
+                "{entity} at {} ns: recorded {v:e}, CSV {:e}",
+                got.0,
+                want.2
             );
         }
-        // The raw chunks hold the same rows as the dataframe view.
-        let raw_rows = raw_series(raw.recording(), &entity);
-        assert_eq!(
-            raw_rows,
-            rows.iter()
-                .map(|&(t, tau, v)| (t, tau, v.to_bits()))
-                .collect::<Vec<_>>(),
-            "{entity}: raw chunks and dataframe disagree"
-        );
+        // The extremes of the whole run are there.
+        let all: Vec<f64> = csv.rows.iter().map(|r| r[col]).collect();
+        let values: Vec<f64> = recorded.iter().map(|r| f64::from_bits(r.2)).collect();
+        for (got, want) in [
+            (
+                values.iter().copied().fold(f64::INFINITY, f64::min),
+                all.iter().copied().fold(f64::INFINITY, f64::min),
+            ),
+            (
+                values.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                all.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            ),
+        ] {
+            assert!(
+                (got - want).abs() <= tolerance * want.abs(),
+                "{entity}: {got:e} vs {want:e}"
+            );
+        }
+    }
+}
+
+/// `--full-rate` keeps every output of every series (the envelope with one output a bucket).
+#[test]
+fn full_rate_keeps_every_output() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let rrd = dir.path().join("full.rrd");
+    geardyn_ok(&[
+        "simulate",
+        "--design",
+        "ordinary",
+        "--duration",
+        "0.002",
+        "--full-rate",
+        "--save",
+        path_str(&rrd),
+    ]);
+    let e = expected(&prepared("ordinary", 0.002));
+    assert!(e.bucket_outputs > 1, "the default would bucket: {e:?}");
+    let raw = RawFile::read(&rrd);
+    for path in series_paths("ordinary") {
+        assert_eq!(raw.recording().temporal_rows(&path), e.outputs, "{path}");
     }
 }
 
@@ -534,25 +530,15 @@ fn series_values_equal_the_csv_of_the_same_run() {
 fn blueprint_is_saved_next_to_the_recording() {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let (rrd, _) = simulate(dir.path(), "run", "0.002");
-    let ids: Vec<rerun::StoreId> = engines(&rrd).into_keys().collect();
+    let raw = RawFile::read(&rrd);
+    assert_eq!(raw.stores_of(StoreKind::Recording).len(), 1);
+    let bps = raw.stores_of(StoreKind::Blueprint);
+    assert_eq!(bps.len(), 1, "one blueprint store");
     assert_eq!(
-        ids.iter().filter(|id| id.is_recording()).count(),
-        1,
-        "{ids:?}"
-    );
-    let blueprints: Vec<&rerun::StoreId> = ids
-        .iter()
-        .filter(|id| id.kind() == StoreKind::Blueprint)
-        .collect();
-    assert_eq!(blueprints.len(), 1, "one blueprint store: {ids:?}");
-    assert_eq!(
-        blueprints[0].application_id().to_string(),
+        bps[0].1.application_id,
         geardyn::record::APP_ID,
         "the blueprint is bound to the application id"
     );
-
-    let raw = RawFile::read(&rrd);
-    let bps = raw.stores_of(StoreKind::Blueprint);
     assert_eq!(bps.len(), 1);
     let (bp_id, bp) = bps[0];
     assert!(
@@ -597,12 +583,8 @@ fn compare_puts_both_designs_in_one_recording() {
         eprintln!("compare {d}: {e:?}");
     }
     assert_eq!(store.chunks_of("/notes").count(), 1, "one /notes");
-    // The dataframe view agrees: one recording with both roots.
-    let engine = recording_engine(&rrd);
-    let all: Vec<String> = engine
-        .iter_entity_paths_sorted(&"/**".parse().expect("a filter"))
-        .map(|e| e.to_string())
-        .collect();
+    // One recording with both roots.
+    let all = store.entities();
     for d in ["ordinary", "lightweight"] {
         assert!(all.iter().any(|e| e == &format!("/{d}/machine/base")));
         assert!(
@@ -643,7 +625,7 @@ fn transforms_follow_the_csv_displacements_and_angles() {
     let csv = Csv::read(&csv);
     let p = prepared("ordinary", 0.002);
     let e = expected(&p);
-    let every = e.series_stride * e.motion_stride;
+    let every = e.frame_stride;
     let raw = RawFile::read(&rrd);
     let store = raw.recording();
     let t_col = csv.column("t_s");
@@ -944,6 +926,20 @@ fn same_command_gives_the_same_recorded_data() {
         assert!(!sa.is_empty(), "{path}: no rows");
         assert!(sa == sb, "{path}: the two runs differ");
     }
+    // The command lines differ in the output paths only; the rest of geardyn's properties and
+    // every design's are part of the data compared below.
+    let command = |s: &RawStore| {
+        s.chunks_of("/__properties/geardyn")
+            .flat_map(|c| crate::common::rrd::texts(c, "command"))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        command(a)
+            .iter()
+            .map(|c| c.replace("a.rrd", "b.rrd").replace("a.csv", "b.csv"))
+            .collect::<Vec<_>>(),
+        command(b)
+    );
     // Every other chunk's data, except the recording's own properties (name, start time),
     // compared as Arrow arrays (logical equality: values byte for byte, not buffer layout).
     type Key = (String, bool, Vec<String>);
@@ -958,6 +954,10 @@ fn same_command_gives_the_same_recorded_data() {
             let mut cols: Vec<(String, ArrayData)> = c
                 .components_identifiers()
                 .zip(c.components().list_arrays())
+                .filter(|(id, _)| {
+                    !(c.entity_path().to_string() == "/__properties/geardyn"
+                        && id.as_str() == "command")
+                })
                 .map(|(id, l)| (id.to_string(), l.to_data()))
                 .collect();
             cols.sort_by(|x, y| x.0.cmp(&y.0));

@@ -11,9 +11,7 @@ use std::path::Path;
 
 use crate::common::cli::{geardyn, geardyn_ok};
 use geardyn::analysis::BoxResponse;
-use geardyn::analysis::vr::{
-    Ensemble, Projector, QCurve, QGrid, QMap, QOptions, Shard, VrError, VrSetup,
-};
+use geardyn::analysis::vr::{Ensemble, Projector, QCurve, QGrid, QMap, QOptions, VrError, VrSetup};
 use geardyn::design::{Design, DesignParams, GearTrain, Joint};
 use geardyn::model::LinearSystem;
 use geardyn::model::{Dof, FileMasses, InitialCondition, Model};
@@ -202,6 +200,8 @@ fn bits(m: &QMap) -> Vec<u64> {
     m.cases.iter().map(|c| c.q().to_bits()).collect()
 }
 
+/// Each shard computes its cells alone (cell i to shard i mod N + 1); put back in cell order
+/// they are the whole map, bit for bit, for N = 1, 3, 7 (7 does not divide the 20 cells).
 #[test]
 fn sharded_maps_equal_the_whole_map_bit_for_bit() {
     let designs = ["ordinary", "composite-gears"];
@@ -216,21 +216,82 @@ fn sharded_maps_equal_the_whole_map_bit_for_bit() {
         .flat_map(|r| bits(&QMap::compute(r, &grid, 0..cells, None).expect("runs")))
         .collect();
     for count in [1, 3, 7] {
-        let mut joined = Vec::new();
-        let mut covered = 0;
+        let mut joined: Vec<(usize, usize, u64)> = Vec::new();
         for index in 1..=count {
-            let shard = Shard { index, count };
-            for (r, range) in setups
-                .iter()
-                .zip(shard.ranges_per_design(designs.len(), cells))
-            {
-                covered += range.len();
-                joined.extend(bits(&QMap::compute(r, &grid, range, None).expect("runs")));
+            let shard = geardyn::analysis::shard::Shard { index, count };
+            for (d, r) in setups.iter().enumerate() {
+                let m = QMap::compute(r, &grid, shard.cases(cells), None).expect("runs");
+                joined.extend(m.cells.iter().zip(bits(&m)).map(|(&c, b)| (d, c, b)));
             }
         }
-        assert_eq!(covered, designs.len() * cells);
+        joined.sort_unstable();
+        assert_eq!(
+            joined.len(),
+            designs.len() * cells,
+            "{count} shards cover every cell"
+        );
+        let joined: Vec<u64> = joined.into_iter().map(|(_, _, b)| b).collect();
         assert_eq!(joined, whole, "{count} shards");
     }
+}
+
+/// Dealing the cells out in turn balances the shards' work: a map's cells differ in cost (a
+/// low ω_L has long periods, so many steps), and neighbouring cells cost about the same. On an
+/// 8 x 6 map (48 cells, costs differing more than 3-fold) in 5 shards the costliest shard's
+/// steps are within 20 % of the mean (measured 1.14; its cell count alone is 10 against 9.6),
+/// where contiguous blocks of cells (ω_L-major) are far worse off (2.64).
+#[test]
+fn shards_share_the_steps_of_a_map_evenly() {
+    let grid = QGrid::new(
+        (0.03 * WN, 0.15 * WN),
+        (0.002 * WN, 0.02 * WN),
+        8,
+        6,
+        2000.0,
+    )
+    .expect("grid");
+    let res = setup(&crate::common::params("ordinary"), quick()).expect("valid");
+    let map = QMap::compute(&res, &grid, 0..grid.cells(), None).expect("runs");
+    // A cell's cost: the steps of its runs (transient and measured periods).
+    let cost: Vec<f64> = map
+        .cases
+        .iter()
+        .map(|c| {
+            c.runs
+                .iter()
+                .map(|p| (p.steps_per_period * (p.transient_periods + 2)) as f64)
+                .sum()
+        })
+        .collect();
+    let (lo, hi) = cost
+        .iter()
+        .fold((f64::INFINITY, 0.0_f64), |(l, h), &c| (l.min(c), h.max(c)));
+    assert!(
+        hi > 3.0 * lo,
+        "the cells must differ in cost: {lo} .. {hi} steps"
+    );
+    let n = 5;
+    let mean = cost.iter().sum::<f64>() / n as f64;
+    let dealt: Vec<f64> = (1..=n)
+        .map(|k| {
+            let s = geardyn::analysis::shard::Shard { index: k, count: n };
+            s.cases(cost.len()).map(|i| cost[i]).sum()
+        })
+        .collect();
+    let blocks: Vec<f64> = (0..n)
+        .map(|k| {
+            let (a, b) = (k * cost.len() / n, (k + 1) * cost.len() / n);
+            cost[a..b].iter().sum()
+        })
+        .collect();
+    let worst = |v: &[f64]| v.iter().copied().fold(0.0_f64, f64::max) / mean;
+    eprintln!(
+        "shard cost / mean: dealt {:.3}, blocks {:.3}",
+        worst(&dealt),
+        worst(&blocks)
+    );
+    assert!(worst(&dealt) < 1.2, "dealt out: {dealt:?} (mean {mean})");
+    assert!(worst(&blocks) > 2.0, "blocks: {blocks:?}");
 }
 
 #[test]
@@ -254,53 +315,14 @@ fn thread_count_does_not_change_the_map() {
 }
 
 #[test]
-fn cli_shard_csvs_concatenate_into_the_whole_map_csv() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let base = [
-        "vr-map",
-        "--grid",
-        "3x4",
-        "--omega-h",
-        "4000:20000",
-        "--omega-l",
-        "500:1500",
-        "--periods",
-        "2",
-        "--min-transient",
-        "0.005",
-    ];
-    let whole = dir.path().join("whole.csv");
-    let mut args = base.to_vec();
-    args.extend(["--csv", s(&whole)]);
-    geardyn_ok(&args);
-    let whole_text = std::fs::read_to_string(&whole).expect("csv");
-    let mut lines = whole_text.lines();
-    let header = "design,omega_h_rad_s,omega_l_rad_s,q,q_std,q_min,q_max,runs";
-    assert_eq!(lines.next(), Some(header));
-    assert_eq!(lines.count(), 2 * 12);
-    let mut joined = format!("{header}\n");
-    for k in 1..=5 {
-        let part = dir.path().join(format!("part{k}.csv"));
-        let shard = format!("{k}/5");
-        let mut args = base.to_vec();
-        args.extend(["--shard", &shard, "--csv", s(&part)]);
-        geardyn_ok(&args);
-        let text = std::fs::read_to_string(&part).expect("csv");
-        let (first, body) = text.split_once('\n').expect("a header");
-        assert_eq!(first, header);
-        joined.push_str(body);
-    }
-    assert_eq!(joined, whole_text);
-}
-
-#[test]
 fn bad_input_exits_with_2() {
     for args in [
         vec!["vr-map", "--grid", "0x4"],
         vec!["vr-map", "--grid", "banana"],
         vec!["vr-map", "--omega-l", "0:100"],
         vec!["vr-map", "--omega-h", "5:1"],
-        vec!["vr-map", "--shard", "4/3"],
+        vec!["vr-map", "--shard", "4/3", "--out", "o"],
+        vec!["vr-map", "--shard", "1/3"],
         vec!["vr-map", "--f-low", "-1"],
         vec!["vr-map", "--periods", "0"],
         vec!["vr-map", "--designs", "nope"],

@@ -7,7 +7,11 @@ use std::io::{Read, Write};
 use std::net::TcpStream;
 use std::path::Path;
 
+use geardyn::design::Design;
+use rerun::StoreKind;
+
 use crate::common::cli::{command, geardyn, geardyn_ok, path_str};
+use crate::common::rrd::RawFile;
 
 fn short_recording(dir: &Path) -> std::path::PathBuf {
     let rrd = dir.join("run.rrd");
@@ -43,12 +47,47 @@ fn share_writes_a_self_contained_folder() {
         .expect("the wasm")
         .len();
     assert!(wasm > 30_000_000, "the viewer's wasm: {wasm} bytes");
-    assert_eq!(
-        std::fs::read(out.join("recording.rrd")).expect("the copy"),
-        std::fs::read(&rrd).expect("the recording")
+    // The copy holds the recording's data unchanged and no layout of its own: the page opens
+    // it with one of the layout files beside it.
+    let (copy, original) = (
+        RawFile::read(&out.join("recording.rrd")),
+        RawFile::read(&rrd),
     );
+    assert!(copy.stores_of(StoreKind::Blueprint).is_empty());
+    assert!(copy.activated_blueprints.is_empty());
+    assert_eq!(original.stores_of(StoreKind::Blueprint).len(), 1);
+    let (a, b) = (copy.recording(), original.recording());
+    assert_eq!(a.chunks.len(), b.chunks.len());
+    for (x, y) in a.chunks.iter().zip(&b.chunks) {
+        assert_eq!(x.entity_path(), y.entity_path());
+        assert_eq!(x.num_rows(), y.num_rows());
+        assert!(
+            x.are_equal(y),
+            "{}: the data are copied unchanged",
+            x.entity_path()
+        );
+    }
+    for layout in ["standard", "teacher", "engineer"] {
+        assert_eq!(
+            std::fs::read(out.join(format!("{layout}.rbl"))).expect("the layout"),
+            std::fs::read(rrd.with_extension(format!("{layout}.rbl"))).expect("beside it"),
+            "{layout}"
+        );
+    }
     let index = std::fs::read_to_string(out.join("index.html")).expect("the page");
-    assert!(index.contains(r#"new URL("recording.rrd", window.location.href)"#));
+    assert!(index.contains(r#"new URL("recording.rrd", here)"#));
+    assert!(index.contains(r#"const known = ["standard", "teacher", "engineer"];"#));
+    assert!(index.contains(r#"const recorded = "standard";"#));
+    assert!(index.contains(r#"data-layout="teacher" aria-pressed="false""#));
+    // "About this run": the design and its key results, from the properties.
+    assert!(index.contains("About this run") && index.contains("design hash"));
+    assert!(
+        index.contains(
+            &Design::builtin("ordinary")
+                .expect("a design")
+                .content_hash()
+        )
+    );
     assert!(index.contains(env!("CARGO_PKG_VERSION")));
     assert!(index.contains("rerun-sdk==0.36.3"));
     let viewer = std::fs::read_to_string(out.join("viewer.html")).expect("the viewer page");
@@ -182,7 +221,10 @@ fn serve_answers_with_the_folder() {
         body(&index),
         std::fs::read(out.join("index.html")).expect("the page")
     );
-    assert_eq!(body(&rec), std::fs::read(&rrd).expect("the recording"));
+    assert_eq!(
+        body(&rec),
+        std::fs::read(out.join("recording.rrd")).expect("the folder's recording")
+    );
     assert!(
         missing.starts_with(b"HTTP/1.1 404"),
         "{}",

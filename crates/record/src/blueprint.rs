@@ -1,12 +1,13 @@
 //! The code-defined layouts: what a person sees when the recording opens.
 
 use rerun::blueprint::{
-    Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial3DView,
-    TextDocumentView, TimePanel, TimeSeriesView, Vertical,
+    Blueprint, BlueprintPanel, ContainerLike, Grid, Horizontal, SelectionPanel, Spatial2DView,
+    Spatial3DView, Tabs, TextDocumentView, TimePanel, TimeSeriesView, Vertical,
 };
 
-use rerun::blueprint::components::PanelState;
+use rerun::blueprint::components::{PanelState, PlayState};
 
+use crate::layout::Layout;
 use crate::run::{Arrangement, RecordedRun};
 use geardyn_geometry::Body;
 
@@ -67,12 +68,116 @@ fn plot(title: &str, runs: &[RecordedRun<'_>], series: &[&str]) -> ContainerLike
     TimeSeriesView::new(title).with_contents(contents).into()
 }
 
-/// The blueprint of a recording.
+/// The blueprint of a recording in `layout`.
 pub(super) fn blueprint(
+    layout: Layout,
     arrangement: Arrangement,
     runs: &[RecordedRun<'_>],
     magnify: f64,
 ) -> Blueprint {
+    match layout {
+        Layout::Standard => standard(arrangement, runs, magnify),
+        Layout::Teacher => teacher(runs, magnify),
+        Layout::Engineer => engineer(runs, magnify),
+    }
+}
+
+/// The entity of the teacher's guide to a run recording: what the views show, in plain words.
+pub(crate) const GUIDE: &str = "/guide";
+
+/// The teacher's layout: the machines side by side, large, with the guide and the box's motion
+/// under them, playing from the start.
+fn teacher(runs: &[RecordedRun<'_>], magnify: f64) -> Blueprint {
+    let machines = Horizontal::new(runs.iter().map(|r| view_3d(r, magnify)).collect::<Vec<_>>());
+    let guide: ContainerLike = TextDocumentView::new("What you see")
+        .with_origin(GUIDE)
+        .into();
+    let below = Horizontal::new([
+        guide,
+        plot("How the box moves: x5 [m]", runs, &["displacement/x5"]),
+    ])
+    .with_column_shares([1.0, 1.4]);
+    uncluttered(
+        Vertical::new([machines.into(), below.into()]).with_row_shares([2.8, 1.2]),
+        TimePanel::new()
+            .with_timeline("sim_time")
+            .with_playback_speed(playback_speed(runs))
+            .with_play_state(PlayState::Playing),
+    )
+}
+
+/// The groups of series the engineer's layout plots, one view each: title and the series
+/// (under `/{design}/series/`).
+const SERIES_GROUPS: [(&str, &[&str]); 9] = [
+    ("Displacements x1 x2 x4 x5 x6 [m]", &["displacement/**"]),
+    ("Box velocity [m/s]", &["velocity/**"]),
+    ("Mesh deflections δ1 δ2 [m]", &["mesh_deflection/**"]),
+    ("Mesh forces [N]", &["mesh_force/**"]),
+    ("Bearing forces [N]", &["bearing_force/**"]),
+    (
+        "Box-base joint and ground forces [N]",
+        &["support_force/**"],
+    ),
+    (
+        "Mesh stiffness k1(t) k2(t) [N/m]",
+        &["excitation/mesh1_stiffness", "excitation/mesh2_stiffness"],
+    ),
+    (
+        "Transmission errors e1 e2 [m]",
+        &["excitation/te1", "excitation/te2"],
+    ),
+    ("Interference force [N]", &["excitation/interference"]),
+];
+
+/// The engineer's layout: every series in a grid, the contact state lanes and the notes'
+/// tables beside small 3D views, the time panel open and paused.
+fn engineer(runs: &[RecordedRun<'_>], magnify: f64) -> Blueprint {
+    let grid: Vec<ContainerLike> = SERIES_GROUPS
+        .iter()
+        .map(|(title, series)| plot(title, runs, series))
+        .collect();
+    let mut side: Vec<ContainerLike> =
+        vec![Horizontal::new(runs.iter().map(|r| view_3d(r, magnify)).collect::<Vec<_>>()).into()];
+    side.extend(
+        runs.iter()
+            .map(|r| crate::contact::state_lanes_view(r.design.name())),
+    );
+    // The notes' tables, and the linear-response chart as a second tab (it needs the width).
+    let mut tabs: Vec<ContainerLike> = vec![
+        TextDocumentView::new("Notes and tables")
+            .with_origin("/notes")
+            .into(),
+    ];
+    if runs.iter().any(|r| !r.linear_response.is_empty()) {
+        tabs.push(
+            Spatial2DView::new("Linear response to the transmission errors against speed")
+                .with_origin(crate::recording::LINEAR_RESPONSE_CHART)
+                .into(),
+        );
+    }
+    side.push(Tabs::new(tabs).into());
+    let mut shares = vec![1.3];
+    shares.extend(runs.iter().map(|_| 0.7));
+    shares.push(2.0);
+    let side = Vertical::new(side).with_row_shares(shares);
+    Blueprint::new(
+        Horizontal::new([side.into(), Grid::new(grid).with_grid_columns(3).into()])
+            .with_column_shares([1.0, 2.0]),
+    )
+    .with_auto_views(false)
+    .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
+    .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+    .with_time_panel(
+        TimePanel::new()
+            .with_timeline("sim_time")
+            .with_playback_speed(playback_speed(runs))
+            .with_state(PanelState::Expanded)
+            .with_play_state(PlayState::Paused),
+    )
+}
+
+/// The command's own layout.
+fn standard(arrangement: Arrangement, runs: &[RecordedRun<'_>], magnify: f64) -> Blueprint {
     let notes: ContainerLike = TextDocumentView::new("Notes").with_origin("/notes").into();
     let root: ContainerLike = match arrangement {
         Arrangement::Single => {
@@ -126,11 +231,9 @@ pub(super) fn blueprint(
             let mut shares = vec![1.0, 1.0, 1.0];
             if runs.iter().any(|r| !r.linear_response.is_empty()) {
                 row.push(
-                    rerun::blueprint::Spatial2DView::new(
-                        "Linear response to the transmission errors against speed",
-                    )
-                    .with_origin(crate::recording::LINEAR_RESPONSE_CHART)
-                    .into(),
+                    Spatial2DView::new("Linear response to the transmission errors against speed")
+                        .with_origin(crate::recording::LINEAR_RESPONSE_CHART)
+                        .into(),
                 );
                 shares.push(1.3);
             }

@@ -15,12 +15,22 @@ pub enum RecordError {
     /// Flushing to the sink failed (disk full, viewer gone).
     #[error("rerun flush: {0}")]
     Flush(#[from] rerun::sink::SinkFlushError),
+    /// A blueprint file could not be written (is the folder writable, the disk not full?).
+    #[error("writing the layout {}: {message}", path.display())]
+    Layout {
+        /// The `.rbl` file.
+        path: std::path::PathBuf,
+        /// What went wrong.
+        message: String,
+    },
 }
 
 impl Kinded for RecordError {
     fn kind(&self) -> ErrorKind {
         match self {
-            RecordError::Rerun(_) | RecordError::Flush(_) => ErrorKind::Io,
+            RecordError::Rerun(_) | RecordError::Flush(_) | RecordError::Layout { .. } => {
+                ErrorKind::Io
+            }
             RecordError::Serialize(_) => ErrorKind::Internal,
         }
     }

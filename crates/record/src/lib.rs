@@ -18,9 +18,11 @@ mod chart;
 mod contact;
 mod demo;
 mod error;
+mod layout;
 mod modes;
 mod notes;
 mod palette;
+mod properties;
 mod recording;
 mod run;
 mod runup;
@@ -35,14 +37,19 @@ pub use analyses::{
 };
 pub use campbell::write_campbell;
 pub use contact::state_lane_path;
-pub use demo::{CHAPTERS, Chapter, DemoMachines, STORY_TIMELINE, write_demo};
+pub use demo::{CHAPTERS, Chapter, DemoMachines, STORY_TIMELINE, write_demo, write_demo_layout};
 pub use error::RecordError;
+pub use layout::{Layout, copy_without_layout};
 pub use modes::{FRAMES_PER_MODE, dominant_coordinates, write_modes_recording};
 pub use palette::design_color;
-pub use recording::write_recording;
+pub use properties::{
+    About, Properties, PropertyValue, RECORDING_PROPERTIES, ReadPropertiesError, design_properties,
+    read_properties,
+};
+pub use recording::{write_recording, write_recording_layout};
 pub use run::{Arrangement, MOTION_FRAMES, RecordedRun, auto_magnification};
 pub use runup::{PROMINENT, RecordedRunUp, WATERFALL_RANGE_DB, write_runup};
-pub use series::signal_paths;
+pub use series::{signal_fns, signal_paths};
 pub use sink::{APP_ID, Sink};
 pub use stiffness::{PHASE_TIMELINE, write_mesh_stiffness};
 pub use vr::{

@@ -141,49 +141,80 @@ pub(super) fn log_notes(
     Ok(())
 }
 
-/// The parameters as recording properties (`/__properties/...`).
-pub(super) fn log_properties(
+/// The teacher's guide at [`crate::blueprint::GUIDE`]: what the views show and what to watch
+/// for, with the run's own numbers.
+pub(super) fn log_guide(
     rec: &RecordingStream,
     runs: &[RecordedRun<'_>],
     magnify: f64,
 ) -> Result<(), RecordError> {
-    use rerun::components::{Scalar, Text};
-    rec.send_property(
-        "geardyn",
-        &rerun::AnyValues::default()
-            .with_component::<Text>("version", [env!("CARGO_PKG_VERSION")])
-            .with_component::<Scalar>("magnification", [magnify]),
-    )?;
+    let mut md = String::from("## What you see\n\n");
+    let names: Vec<&str> = runs.iter().map(|r| r.design.name()).collect();
+    writeln!(
+        md,
+        "{} two-stage gear {} turning under load. The cover and front wall are cut away so \
+         the four gears show. **The up-and-down vibration is drawn {magnify:.0} times larger** \
+         than it is: the real motion is a few micrometres, thinner than a hair.\n",
+        match runs.len() {
+            1 => format!("The *{}* reducer:", names[0]),
+            _ => format!("The *{}* reducers side by side:", names.join("* and *")),
+        },
+        if runs.len() == 1 {
+            "reducer"
+        } else {
+            "reducers"
+        }
+    )
+    .ok();
     for r in runs {
         let p = &r.model().physical;
-        let mut values = rerun::AnyValues::default()
-            .with_component::<Text>("joint", [p.joint.as_str()])
-            .with_component::<Text>("origin", [r.design.origin.as_str()]);
-        let [body1, body2, body4] = p.body_mass_kg();
-        let kv = r.summary.dynamic_factor();
-        let numbers: [(&str, f64); 17] = [
-            ("dynamic_factor_mesh1", kv[0]),
-            ("dynamic_factor_mesh2", kv[1]),
-            ("m1_kg", p.masses.gear_mass_kg[0]),
-            ("m2_kg", p.masses.gear_mass_kg[1]),
-            ("m3_kg", p.masses.gear_mass_kg[2]),
-            ("m4_kg", p.masses.gear_mass_kg[3]),
-            ("x1_body_kg", body1),
-            ("x2_body_kg", body2),
-            ("x4_body_kg", body4),
-            ("m5_kg", p.box_mass_kg),
-            ("m6_kg", p.base_mass_kg),
-            ("omega_n_rad_s", p.omega_n_rad_s()),
-            ("input_torque_n_m", p.input_torque_n_m),
-            ("input_speed_rad_s", p.input_speed_rad_s),
-            ("mesh_stiffness_n_per_m", p.mesh_stiffness_n_per_m[0]),
-            ("dt_tau", r.simulation.options().dt_tau),
-            ("duration_s", r.simulation.duration_s()),
-        ];
-        for (k, v) in numbers {
-            values = values.with_component::<Scalar>(k, [v]);
-        }
-        rec.send_property(format!("design_{}", r.design.name()), &values)?;
+        let teeth = r.design.params().gears.teeth[0];
+        let rpm = r.design.params().load.input_speed_rpm;
+        writeln!(
+            md,
+            "- **{}**: {:.0} N m at {rpm:.0} rpm; {} teeth on the pinion, so {:.0} tooth contacts \
+             a second. The box moves {:.2} µm peak to peak; the mesh force rises to {:.2} times \
+             its static value.",
+            r.design.name(),
+            p.input_torque_n_m,
+            teeth,
+            rpm / 60.0 * f64::from(teeth),
+            r.summary.of(Dof::X5).peak_to_peak * 1e6,
+            r.summary.dynamic_factor()[0],
+        )
+        .ok();
     }
+    if let [a, b, ..] = runs {
+        let ratio = b.summary.of(Dof::X5).peak_to_peak / a.summary.of(Dof::X5).peak_to_peak;
+        let how_much = if ratio < 1.0 {
+            format!("only {:.0} % as much as", ratio * 100.0)
+        } else {
+            format!("{ratio:.1} times as much as")
+        };
+        writeln!(
+            md,
+            "\nThe {} box moves {how_much} the {} one.",
+            b.design.name(),
+            a.design.name()
+        )
+        .ok();
+    }
+    writeln!(
+        md,
+        "\nEach time a new pair of teeth comes into contact the mesh gets stiffer, and each time \
+         one pair leaves it gets softer. That ripple shakes the shafts, the bearings pass it to \
+         the box, and the box shakes the base. The plot shows how far the box moves.\n"
+    )
+    .ok();
+    writeln!(
+        md,
+        "\nPlay, pause and drag the time bar (bottom) to watch it slowly; the numbers are in the \
+         notes of the engineer's layout."
+    )
+    .ok();
+    rec.log_static(
+        crate::blueprint::GUIDE,
+        &rerun::TextDocument::from_markdown(md),
+    )?;
     Ok(())
 }

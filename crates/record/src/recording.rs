@@ -1,22 +1,27 @@
 //! The recording of `geardyn simulate` and `geardyn compare`: the moving machines, their time
 //! series, notes and a blueprint.
 
+use std::path::Path;
+
+use crate::layout::{Layout, write_blueprint_file};
+use crate::properties::{self, About};
 use crate::run::{Arrangement, RecordedRun};
 use crate::sink::{self, Sink};
 use crate::{RecordError, blueprint, contact, notes, scene, series};
 
-/// Writes a recording of `runs` to `sink`.
+/// Writes a recording of `runs` to `sink`, opening in `about.layout`.
 pub fn write_recording(
     sink: Sink<'_>,
     arrangement: Arrangement,
     runs: &[RecordedRun<'_>],
     magnify: f64,
-    title: &str,
+    about: &About<'_>,
 ) -> Result<(), RecordError> {
+    let title = about.title;
     let rec = sink::open(
         sink,
         title,
-        blueprint::blueprint(arrangement, runs, magnify),
+        blueprint::blueprint(about.layout, arrangement, runs, magnify),
     )?;
     scene::log_coordinates(&rec, runs)?;
     for run in runs {
@@ -36,8 +41,26 @@ pub fn write_recording(
     }
     log_linear_response_chart(&rec, runs)?;
     notes::log_notes(&rec, runs, magnify, title)?;
-    notes::log_properties(&rec, runs, magnify)?;
+    notes::log_guide(&rec, runs, magnify)?;
+    let designs: Vec<_> = runs.iter().map(|r| r.design).collect();
+    properties::log_recording(&rec, about, &designs, Some(magnify))?;
+    properties::log_runs(&rec, runs)?;
     sink::close(rec)
+}
+
+/// Writes the blueprint file (`.rbl`) that shows the recording of `runs` in `layout`, at `path`
+/// (the caller renames it into place).
+pub fn write_recording_layout(
+    path: &Path,
+    layout: Layout,
+    arrangement: Arrangement,
+    runs: &[RecordedRun<'_>],
+    magnify: f64,
+) -> Result<(), RecordError> {
+    write_blueprint_file(
+        path,
+        &blueprint::blueprint(layout, arrangement, runs, magnify),
+    )
 }
 
 /// The entity of the chart of the runs' linear responses over speed.

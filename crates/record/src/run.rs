@@ -3,7 +3,7 @@
 
 use geardyn_core::analysis::receptance::LinearResponse;
 use geardyn_core::design::Design;
-use geardyn_core::engine::{Collected, Simulation, Summary};
+use geardyn_core::engine::{Collected, SignalPoints, Simulation, Summary};
 use geardyn_core::model::{Contact, Model, Response};
 use geardyn_geometry::Machine;
 
@@ -18,8 +18,13 @@ pub struct RecordedRun<'a> {
     pub simulation: &'a Simulation,
     /// The 3D parts.
     pub machine: &'a Machine,
-    /// Samples for the time series, in time order.
+    /// Samples for the 3D motion (and the playback's length), in time order.
     pub samples: &'a [Response],
+    /// The time series: the min/max envelope of every signal over every output, in
+    /// [`crate::signal_fns`] order (empty: no series).
+    pub series: &'a [SignalPoints],
+    /// Outputs per bucket of that envelope.
+    pub series_bucket_outputs: usize,
     /// The contact states where they changed (t in s), over every output: the state lanes.
     pub contact_changes: &'a [(f64, [Contact; 5])],
     /// Linear responses to the transmission errors over speed, drawn on one chart with the
@@ -33,8 +38,8 @@ pub struct RecordedRun<'a> {
     pub color: [u8; 3],
 }
 
-/// About this many transform rows per body: smooth playback at the blueprint's speed without
-/// bloating the file (series keep every sample).
+/// About this many transform rows per body: the whole run plays in about 20 s, so 200 frames a
+/// second of playback, smooth without bloating the file (the series keep their envelope).
 pub const MOTION_FRAMES: usize = 4000;
 
 impl<'a> RecordedRun<'a> {
@@ -52,6 +57,8 @@ impl<'a> RecordedRun<'a> {
             simulation,
             machine,
             samples: &collected.samples,
+            series: &collected.series,
+            series_bucket_outputs: collected.series_bucket_outputs,
             contact_changes: &collected.contact_changes,
             linear_response: &[],
             motion_stride: collected.samples.len().div_ceil(MOTION_FRAMES).max(1),

@@ -46,6 +46,8 @@ impl<'a> RecordedRunUp<'a> {
             simulation: &self.runup.simulation,
             machine: self.machine,
             samples: &self.runup.samples,
+            series: &[],
+            series_bucket_outputs: 0,
             contact_changes: &[],
             linear_response: &[],
             motion_stride: self

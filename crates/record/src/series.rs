@@ -14,6 +14,7 @@ const SIGNAL_COLORS: [[u8; 3]; 6] = [
     [160, 110, 220],
     [40, 190, 200],
 ];
+use geardyn_core::engine::SignalFn;
 use geardyn_core::model::Response;
 
 /// One plotted signal: entity under `/{design}/series/`, label, and how to read it.
@@ -152,7 +153,13 @@ pub fn signal_paths() -> impl Iterator<Item = &'static str> {
     SIGNALS.iter().map(|s| s.path)
 }
 
-/// Sends every signal of the run.
+/// How each logged signal is read from a response, in [`signal_paths`] order: the signals of
+/// the envelope a recorded run keeps ([`geardyn_core::engine::Envelope`]).
+pub fn signal_fns() -> Vec<SignalFn> {
+    SIGNALS.iter().map(|s| s.value).collect()
+}
+
+/// Sends every signal of the run: the envelope the run kept ([`RecordedRun::series`]).
 ///
 /// With one design (`Arrangement::Single`) each signal of a plot gets its own colour; when designs
 /// are compared, every signal of a design takes the design's colour.
@@ -180,13 +187,16 @@ pub(super) fn log_series(
             .with_colors([color])
             .with_widths([1.5]);
         rec.log_static(path.clone(), &style)?;
+        let Some(points) = run.series.get(index) else {
+            continue;
+        };
         rec.send_columns(
             path,
             [
-                TimeColumn::new_duration_secs("sim_time", run.samples.iter().map(|r| r.t_s)),
-                TimeColumn::new_duration_secs("tau", run.samples.iter().map(|r| r.tau)),
+                TimeColumn::new_duration_secs("sim_time", points.t_s.iter().copied()),
+                TimeColumn::new_duration_secs("tau", points.tau.iter().copied()),
             ],
-            rerun::Scalars::new(run.samples.iter().map(s.value)).columns_of_unit_batches()?,
+            rerun::Scalars::new(points.values.iter().copied()).columns_of_unit_batches()?,
         )?;
     }
     Ok(())

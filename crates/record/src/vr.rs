@@ -399,7 +399,7 @@ pub fn notes_markdown(
         write!(
             s,
             "\n**{}**: {} x {} cells (ω_H x ω_L), ω_H {:.1}..{:.1} rad/s, ω_L {:.1}..{:.1} rad/s, \
-             F_H = {} N; cells {}..{} computed",
+             F_H = {} N; {} of {} cells computed",
             m.design,
             g.omega_h_rad_s.len(),
             g.omega_l_rad_s.len(),
@@ -408,8 +408,8 @@ pub fn notes_markdown(
             first(&g.omega_l_rad_s),
             last(&g.omega_l_rad_s),
             g.f_high_n,
-            m.map.cells.start,
-            m.map.cells.end
+            m.map.cells.len(),
+            g.cells()
         )
         .ok();
         if let Some(c) = m.map.peak() {

@@ -11,6 +11,7 @@ pub mod mesh_stiffness;
 pub mod orders;
 pub mod receptance;
 pub mod runup;
+pub mod shard;
 pub mod spectrum;
 pub mod study;
 pub mod sweep;

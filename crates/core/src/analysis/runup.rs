@@ -243,7 +243,7 @@ pub struct RunUp {
     pub rows: Vec<RunUpRow>,
     /// The mesh orders tracked.
     pub orders: Vec<Order>,
-    /// The tracked amplitude of each order, one value per row ([order][row]).
+    /// The tracked amplitude of each order, one value per row (indexed `[order][row]`).
     pub order_amplitude: Vec<Vec<f64>>,
     /// The Campbell diagram over the speed range.
     pub campbell: Campbell,

@@ -16,10 +16,11 @@ use std::ops::ControlFlow;
 
 use crate::design::{Design, DesignError, Joint};
 use crate::engine::{
-    Observer, Output, RunError, RunningSummary, Sampler, SimOptions, Simulation, StopFlag, Summary,
+    Observer, Output, RunError, RunningSummary, SimOptions, Simulation, StateSampler, StopFlag,
+    Summary,
 };
 use crate::error::{ErrorKind, Kinded, OptionField};
-use crate::model::{MassError, MassResolver, Model, Response};
+use crate::model::{MassError, MassResolver, Model, ReducedState, Response};
 
 /// Why a variation (`KEY=v1,v2,...`) or a varied design is not usable (bad input).
 #[derive(Debug, thiserror::Error)]
@@ -335,6 +336,19 @@ impl Kinded for StudyError {
     }
 }
 
+/// What a case's run computes: its amplitudes and its sampled states. The rest of a
+/// [`StudyResult`] (the simulation and the responses) follows from the case again
+/// ([`StudyResult::new`]), so a shard of a study keeps only this.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseRun {
+    /// Amplitudes over the second half, and the start-up peak |x| over the whole run.
+    pub summary: Summary,
+    /// Peak-to-peak of δ1, δ2, x1, x2, x4, x5, x6 over the first half (m).
+    pub startup_peak_to_peak_m: [f64; 7],
+    /// (τ, state) of every [`Simulation::series_stride`]-th output.
+    pub sample_states: Vec<(f64, ReducedState)>,
+}
+
 /// A finished case: its amplitudes and the samples to plot.
 #[derive(Debug, Clone)]
 pub struct StudyResult {
@@ -349,8 +363,40 @@ pub struct StudyResult {
     pub startup_peak_to_peak_m: [f64; 7],
     /// The series samples (every [`Simulation::series_stride`]-th output).
     pub samples: Vec<Response>,
+    /// Their times and states.
+    pub sample_states: Vec<(f64, ReducedState)>,
 }
 
+impl StudyResult {
+    /// What the case's run computed (what a shard keeps).
+    pub fn run(&self) -> CaseRun {
+        CaseRun {
+            summary: self.summary.clone(),
+            startup_peak_to_peak_m: self.startup_peak_to_peak_m,
+            sample_states: self.sample_states.clone(),
+        }
+    }
+
+    /// The result of `case`, simulated as `simulation` ([`case_simulation`]), from what its run
+    /// computed: the samples' responses are recomputed from their states, bit for bit those
+    /// of the run.
+    pub fn new(case: StudyCase, simulation: Simulation, run: CaseRun) -> Self {
+        let model = simulation.model();
+        let samples = run
+            .sample_states
+            .iter()
+            .map(|(tau, state)| model.response(*tau, state))
+            .collect();
+        Self {
+            case,
+            summary: run.summary,
+            startup_peak_to_peak_m: run.startup_peak_to_peak_m,
+            samples,
+            sample_states: run.sample_states,
+            simulation,
+        }
+    }
+}
 /// The swing (max − min) of every coordinate before a time.
 #[derive(Debug, Clone, Copy)]
 struct SwingUntil {
@@ -371,6 +417,54 @@ impl Observer for SwingUntil {
     }
 }
 
+/// The simulation of `case` under `options` (the joint is the case's), its masses from
+/// `masses`.
+pub fn case_simulation(
+    case: &StudyCase,
+    options: SimOptions,
+    masses: &dyn MassResolver,
+) -> Result<Simulation, StudyError> {
+    let model = Model::new(
+        case.design.params(),
+        case.joint,
+        Some(masses.resolve(&case.design)?),
+    );
+    Simulation::new(
+        model,
+        SimOptions {
+            joint: Some(case.joint),
+            ..options
+        },
+    )
+    .map_err(|e| RunError::of(&case.design.origin)(e).into())
+}
+
+/// Runs one case's simulation: its amplitudes, start-up swing and sampled states.
+pub fn run_case(
+    case: &StudyCase,
+    sim: &Simulation,
+    stop: &std::sync::atomic::AtomicBool,
+) -> Result<CaseRun, StudyError> {
+    let mut observers = (
+        RunningSummary::of(sim),
+        SwingUntil {
+            until_s: 0.5 * sim.duration_s(),
+            lo: [f64::INFINITY; 7],
+            hi: [f64::NEG_INFINITY; 7],
+        },
+        StateSampler::new(sim.series_stride(), sim.output_count()),
+        StopFlag(stop),
+    );
+    sim.run(&mut observers)
+        .map_err(RunError::of(&case.design.origin))?;
+    let (summary, swing, sampler, _) = observers;
+    Ok(CaseRun {
+        summary: summary.finish(),
+        startup_peak_to_peak_m: std::array::from_fn(|i| (swing.hi[i] - swing.lo[i]).max(0.0)),
+        sample_states: sampler.states,
+    })
+}
+
 /// Simulates every case with `options` (the joint is the case's), the masses of each variant
 /// from `masses`, in parallel. Each case is an independent deterministic run, so the results
 /// do not depend on the number of threads.
@@ -383,41 +477,9 @@ pub fn run_study(
     cases
         .par_iter()
         .map(|case| {
-            let model = Model::new(
-                case.design.params(),
-                case.joint,
-                Some(masses.resolve(&case.design)?),
-            );
-            let failed = RunError::of(&case.design.origin);
-            let sim = Simulation::new(
-                model,
-                SimOptions {
-                    joint: Some(case.joint),
-                    ..options
-                },
-            )
-            .map_err(failed)?;
-            let mut observers = (
-                RunningSummary::of(&sim),
-                SwingUntil {
-                    until_s: 0.5 * sim.duration_s(),
-                    lo: [f64::INFINITY; 7],
-                    hi: [f64::NEG_INFINITY; 7],
-                },
-                Sampler::new(sim.series_stride(), sim.output_count()),
-                StopFlag(stop),
-            );
-            sim.run(&mut observers).map_err(failed)?;
-            let (summary, swing, sampler, _) = observers;
-            Ok(StudyResult {
-                case: case.clone(),
-                summary: summary.finish(),
-                startup_peak_to_peak_m: std::array::from_fn(|i| {
-                    (swing.hi[i] - swing.lo[i]).max(0.0)
-                }),
-                samples: sampler.samples,
-                simulation: sim,
-            })
+            let sim = case_simulation(case, options, masses)?;
+            let run = run_case(case, &sim, stop)?;
+            Ok(StudyResult::new(case.clone(), sim, run))
         })
         .collect()
 }

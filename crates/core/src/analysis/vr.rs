@@ -13,12 +13,11 @@
 //! The step is the largest that [`Simulation::new`] admits for that run (or a chosen cap).
 //!
 //! [`QMap`] evaluates a grid of (ω_H, ω_L) and [`QCurve`] a list of F_H in parallel with rayon;
-//! every cell is an independent run, so the results do not depend on the thread count, and
-//! [`Shard`] splits the cells of one or several maps into contiguous blocks whose outputs
-//! concatenate into the whole.
+//! every cell is an independent run, so the results do not depend on the thread count, nor on
+//! which cells are computed together: a shard ([`super::shard::Shard`]) computes its cells
+//! alone and the merged shards equal the whole map bit for bit.
 
 use std::f64::consts::TAU;
-use std::ops::Range;
 
 use rayon::prelude::*;
 
@@ -617,43 +616,6 @@ impl QGrid {
     }
 }
 
-/// Shard `index` of `count` (1-based): a contiguous block of a list of cells, so that the shards'
-/// outputs in order concatenate into the whole.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Shard {
-    /// Which shard, 1..=count.
-    pub index: usize,
-    /// How many shards.
-    pub count: usize,
-}
-
-impl Default for Shard {
-    fn default() -> Self {
-        Self { index: 1, count: 1 }
-    }
-}
-
-impl Shard {
-    /// This shard's block of `total` cells: [⌊(K-1) total / N⌋, ⌊K total / N⌋).
-    pub fn range(&self, total: usize) -> Range<usize> {
-        let at = |k: usize| (k as u128 * total as u128 / self.count as u128) as usize;
-        at(self.index - 1)..at(self.index)
-    }
-
-    /// This shard's blocks of `designs` maps of `cells` cells each, numbered design-major
-    /// (all of design 0, then design 1, ...): one (possibly empty) range per design.
-    pub fn ranges_per_design(&self, designs: usize, cells: usize) -> Vec<Range<usize>> {
-        let r = self.range(designs * cells);
-        (0..designs)
-            .map(|d| {
-                let (lo, hi) = (d * cells, (d + 1) * cells);
-                let (a, b) = (r.start.clamp(lo, hi), r.end.clamp(lo, hi));
-                a - lo..b - lo
-            })
-            .collect()
-    }
-}
-
 /// Computes the cases (ω_H, ω_L, F_H) of `cases` with every run of the ensemble in parallel,
 /// calling `progress` once per case; every run is independent and deterministic, so the results
 /// do not depend on the thread count, and they come back in the cases' order.
@@ -681,30 +643,32 @@ fn compute_cases(
         .collect())
 }
 
-/// Q over a (ω_H, ω_L) grid for one design, or over a block of its cells.
+/// Q over a (ω_H, ω_L) grid for one design, or over some of its cells.
 #[derive(Debug, Clone, PartialEq)]
 pub struct QMap {
     /// The grid.
     pub grid: QGrid,
-    /// The cells computed (all of them unless sharded).
-    pub cells: Range<usize>,
-    /// The measurements of those cells, in cell order.
+    /// The cells computed, in increasing order (all of them unless sharded).
+    pub cells: Vec<usize>,
+    /// The measurements of those cells, in the same order.
     pub cases: Vec<QCase>,
 }
 
 impl QMap {
-    /// Computes the cells `cells` of `grid` in parallel (in the current rayon pool), calling
-    /// `progress` once after each cell.
+    /// Computes the cells `cells` of `grid` (those beyond it left out) in parallel (in the
+    /// current rayon pool), calling `progress` once after each cell.
     pub fn compute(
         res: &VrSetup,
         grid: &QGrid,
-        cells: Range<usize>,
+        cells: impl IntoIterator<Item = usize>,
         progress: Option<&(dyn Fn() + Sync)>,
     ) -> Result<Self, VrError> {
-        let cells = cells.start.min(grid.cells())..cells.end.min(grid.cells());
+        let mut cells: Vec<usize> = cells.into_iter().filter(|&i| i < grid.cells()).collect();
+        cells.sort_unstable();
+        cells.dedup();
         let list: Vec<(f64, f64, f64)> = cells
-            .clone()
-            .map(|i| {
+            .iter()
+            .map(|&i| {
                 let (wh, wl) = grid.cell(i);
                 (wh, wl, grid.f_high_n)
             })
@@ -729,7 +693,7 @@ impl QMap {
 
     fn grid_of(&self, f: impl Fn(&QCase) -> f64) -> Vec<f64> {
         let mut q = vec![f64::NAN; self.grid.cells()];
-        for (i, c) in self.cells.clone().zip(&self.cases) {
+        for (&i, c) in self.cells.iter().zip(&self.cases) {
             q[i] = f(c);
         }
         q

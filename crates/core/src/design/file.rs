@@ -243,6 +243,21 @@ impl Design {
     pub fn to_toml(&self) -> String {
         toml::to_string(&self.params).unwrap_or_else(|e| format!("# cannot serialise: {e}"))
     }
+
+    /// A fingerprint of the physics: 16 hex digits of the FNV-1a 64-bit hash of the parameters
+    /// written as TOML, with the name and description left out. Two files that differ only in
+    /// name, description, comments or key order have the same hash; a changed value changes it.
+    /// Recordings carry it (`design_hash`), so a catalogue tells which runs used the same design.
+    pub fn content_hash(&self) -> String {
+        let mut params = self.params.clone();
+        params.name.clear();
+        params.description.clear();
+        let text = toml::to_string(&params).unwrap_or_default();
+        let hash = text.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+        });
+        format!("{hash:016x}")
+    }
 }
 
 /// The TOML error with `line L, column C` and the offending line (or, for a missing key, what

@@ -4,11 +4,12 @@
 //! A [`Simulation`] validates its options against the model (the step must resolve the fastest
 //! excitation and keep RK4 stable: [`step_limit`] is the query), then [`Simulation::run`] or
 //! [`Simulation::run_from`] hands every output to an [`Observer`]: the amplitude summary
-//! ([`RunningSummary`]), a [`Sampler`], [`CsvRows`], a [`StopFlag`], the analyses' own
+//! ([`RunningSummary`]), a [`Sampler`], an [`Envelope`], [`CsvRows`], a [`StopFlag`], the analyses' own
 //! accumulators, or a tuple of them. Nothing is stored unless an observer keeps it, so memory
 //! does not grow with the duration. [`warnings`] lists the legal but suspicious values of a
 //! simulation (a coarse step, resonance, a floating shaft, heavy damping).
 
+mod envelope;
 mod observers;
 mod options;
 mod run;
@@ -16,7 +17,11 @@ mod step_limit;
 mod summary;
 mod warnings;
 
-pub use observers::{CollectError, Collected, ContactChanges, CsvRows, Sampler, StopFlag, collect};
+pub use envelope::{Envelope, MAX_BUCKETS, SignalFn, SignalPoints};
+pub use observers::{
+    CollectError, Collected, ContactChanges, CsvRows, Sampler, StateSampler, StopFlag, collect,
+    collect_with,
+};
 pub use options::{Horizon, IntegratorKind, RunError, SimOptions, SimulationError};
 pub use run::{MAX_STEPS, Observer, Outcome, Output, RunReport, Simulation, Start};
 pub use step_limit::{

@@ -6,9 +6,12 @@ use std::io::Write;
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use super::{Observer, Output, RunReport, RunningSummary, Simulation, SimulationError, Summary};
+use super::{
+    Envelope, Observer, Output, RunReport, RunningSummary, SignalPoints, Simulation,
+    SimulationError, Summary,
+};
 use crate::error::{ErrorKind, Kinded};
-use crate::model::{Contact, Response};
+use crate::model::{Contact, ReducedState, Response};
 
 /// Keeps every `stride`-th output's [`Response`] (the start included).
 #[derive(Debug, Clone)]
@@ -37,6 +40,41 @@ impl Observer for Sampler {
     fn observe(&mut self, out: &Output<'_>) -> ControlFlow<()> {
         if self.seen.is_multiple_of(self.stride) {
             self.samples.push(out.response());
+        }
+        self.seen += 1;
+        ControlFlow::Continue(())
+    }
+}
+
+/// Keeps every `stride`-th output's time and state (the start included): the run itself, from
+/// which every [`Response`] is recomputed bit for bit ([`crate::model::Model::response`]), in
+/// 15 numbers instead of a response's 60 (what a study's shard stores).
+#[derive(Debug, Clone)]
+pub struct StateSampler {
+    stride: u64,
+    seen: u64,
+    /// The kept (τ, state) pairs, in time order.
+    pub states: Vec<(f64, ReducedState)>,
+}
+
+impl StateSampler {
+    /// A sampler keeping every `stride`-th output (at least every one), with room for a run of
+    /// `outputs` outputs.
+    pub fn new(stride: usize, outputs: usize) -> Self {
+        let stride = stride.max(1);
+        Self {
+            stride: stride as u64,
+            seen: 0,
+            states: Vec::with_capacity(outputs / stride + 1),
+        }
+    }
+}
+
+impl Observer for StateSampler {
+    #[inline]
+    fn observe(&mut self, out: &Output<'_>) -> ControlFlow<()> {
+        if self.seen.is_multiple_of(self.stride) {
+            self.states.push((out.tau, out.state));
         }
         self.seen += 1;
         ControlFlow::Continue(())
@@ -115,6 +153,10 @@ pub struct Collected {
     pub samples: Vec<Response>,
     /// The contact states where they changed, over every output (empty for summaries only).
     pub contact_changes: Vec<(f64, [Contact; 5])>,
+    /// The envelope's points per signal, when one was asked for ([`collect_with`]).
+    pub series: Vec<SignalPoints>,
+    /// Outputs per bucket of that envelope (0 without one).
+    pub series_bucket_outputs: usize,
     /// Amplitudes over the second half of the run.
     pub summary: Summary,
     /// How the run ended.
@@ -152,6 +194,17 @@ pub fn collect(
     csv: Option<&mut dyn Write>,
     stop: &AtomicBool,
 ) -> Result<Collected, CollectError> {
+    collect_with(sim, stride, None, csv, stop)
+}
+
+/// [`collect`], also keeping the min/max `envelope` of its signals over every output.
+pub fn collect_with(
+    sim: &Simulation,
+    stride: Option<usize>,
+    envelope: Option<Envelope>,
+    csv: Option<&mut dyn Write>,
+    stop: &AtomicBool,
+) -> Result<Collected, CollectError> {
     let mut observers = (
         RunningSummary::of(sim),
         stride.map(|s| {
@@ -160,18 +213,22 @@ pub fn collect(
                 ContactChanges::default(),
             )
         }),
+        envelope,
         csv.map(CsvRows::new),
         StopFlag(stop),
     );
     let report = sim.run(&mut observers)?;
-    let (summary, kept, rows, _) = observers;
+    let (summary, kept, envelope, rows, _) = observers;
     let (sampler, changes) = kept.unzip();
     if let Some(e) = rows.and_then(|r| r.error) {
         return Err(CollectError::Csv(e));
     }
+    let series_bucket_outputs = envelope.as_ref().map_or(0, Envelope::bucket_outputs);
     Ok(Collected {
         samples: sampler.map(|s| s.samples).unwrap_or_default(),
         contact_changes: changes.map(|c| c.changes).unwrap_or_default(),
+        series: envelope.map(Envelope::finish).unwrap_or_default(),
+        series_bucket_outputs,
         summary: summary.finish(),
         report,
     })

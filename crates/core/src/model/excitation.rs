@@ -286,6 +286,22 @@ impl Excitation {
         self.mesh_factors([c0, c1], [s0, s1])
     }
 
+    /// cos(Ω_ej τ + φ_j) of each transmission error, read back from a stage's accelerations
+    /// ē_j Ω_ej² cos(Ω_ej τ + φ_j) (0 for a mesh without one); `None` on a speed ramp, whose
+    /// accelerations carry the ramp's terms too.
+    pub fn transmission_error_cos(&self, stage: &Stage) -> Option<[f64; 2]> {
+        if self.ramp.is_some() {
+            return None;
+        }
+        Some(std::array::from_fn(|j| {
+            if self.te_amp[j] == 0.0 {
+                0.0
+            } else {
+                stage.te_accel[j] / self.te_amp[j]
+            }
+        }))
+    }
+
     /// The terms at τ, evaluated exactly.
     pub fn at(&self, tau: f64) -> Stage {
         let p = self.gear_at(tau);

@@ -83,6 +83,30 @@ impl Model {
 
     /// The observables of the reduced state at τ.
     pub fn response(&self, tau: f64, state: &ReducedState) -> Response {
+        let p = &self.physical;
+        let wn = p.omega_n_rad_s();
+        // The gear terms' clock in seconds: t itself at constant speed.
+        let clock_s = self.excitation().clock(tau) / wn;
+        let te: [f64; 2] = std::array::from_fn(|j| {
+            p.transmission_error_m[j]
+                * crate::math::cos(
+                    p.mesh_frequency_rad_s[j] * clock_s
+                        + (p.transmission_error_phase_rad[j]
+                            + self.excitation().mesh_phase_at_zero_rad(j)),
+                )
+        });
+        self.response_with(tau, state, &self.excitation().at(tau), te)
+    }
+
+    /// The observables of the reduced state at τ given the time-varying terms there (`stage`,
+    /// from [`super::Excitation::at`] or a phasor sweep) and the transmission errors `te_m`.
+    pub fn response_with(
+        &self,
+        tau: f64,
+        state: &ReducedState,
+        s: &super::Stage,
+        te: [f64; 2],
+    ) -> Response {
         let y = &state.0;
         let p = &self.physical;
         let d = &self.dimless;
@@ -92,7 +116,6 @@ impl Model {
         let vel = b * wn;
         let k_ref = p.mesh_stiffness_n_per_m[0];
         let force = k_ref * b;
-        let s = self.excitation().at(tau);
         let rigid = p.joint == crate::design::Joint::Rigid;
         // A rigid-joint state arrives widened, with x̄6 = x̄5.
         let x = [y[2], y[3], y[4], y[5], y[6]];
@@ -108,16 +131,7 @@ impl Model {
             d.kappa56 * (x[3] - x[4]) + d.d56 * (v[3] - v[4])
         };
         let f_n = d.kappa_n * x[4] + d.d_n * v[4];
-        // The gear terms' clock in seconds: t itself at constant speed.
         let clock_s = self.excitation().clock(tau) / wn;
-        let te: [f64; 2] = std::array::from_fn(|j| {
-            p.transmission_error_m[j]
-                * crate::math::cos(
-                    p.mesh_frequency_rad_s[j] * clock_s
-                        + (p.transmission_error_phase_rad[j]
-                            + self.excitation().mesh_phase_at_zero_rad(j)),
-                )
-        });
         // Individual angles from p = r θ differences and the conserved rigid-body coordinate.
         let p1 = y[0] * b - (x[0] - x[1]) * b + te[0];
         let p2 = y[1] * b - p.stage2_sign() * (x[1] - x[2]) * b + te[1];

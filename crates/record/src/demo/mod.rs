@@ -23,21 +23,28 @@ pub use story::{CHAPTER_TEXT, CHAPTERS, Chapter, DemoMachines, STORY_TIMELINE};
 use std::fmt::Write as _;
 
 use rerun::RecordingStream;
-use rerun::blueprint::components::PlayState;
+use std::path::Path;
+
+use rerun::blueprint::components::{PanelState, PlayState};
 use rerun::blueprint::{
-    Blueprint, ContainerLike, Horizontal, Spatial3DView, TextDocumentView, TimePanel, Vertical,
+    Blueprint, BlueprintPanel, ContainerLike, Grid, Horizontal, SelectionPanel, Spatial3DView,
+    TextDocumentView, TimePanel, TimeSeriesView, Vertical,
 };
 
 use crate::RecordError;
 use crate::blueprint::is_cut_away;
+use crate::layout::{Layout, write_blueprint_file};
+use crate::properties::{self, About};
 use crate::sink::{self, Sink};
 use geardyn_core::analysis::demo::Demo;
 use geardyn_geometry::{Body, Machine};
 
-/// The layout: the 3D scene with the contact lanes under it, over the chapter's text on the
-/// left; the current chapter's charts on the right; the time panel plays the story timeline at
-/// 1x.
-fn blueprint(machines: &[(&str, &Machine)]) -> Blueprint {
+/// The layout in `layout`. The standard one: the 3D scene with the contact lanes under it, over
+/// the chapter's text on the left; the current chapter's charts on the right; the time panel
+/// plays the story timeline at 1x. The teacher's: a larger scene and the text, no lanes. The
+/// engineer's: every chapter's series as time series beside the scene, the lanes and the text,
+/// paused with the time panel open.
+fn blueprint(layout: Layout, machines: &[(&str, &Machine)]) -> Blueprint {
     let mut contents = vec!["+ $origin/**".to_string()];
     // The box's cover and front wall are cut away in every chapter, as in `geardyn compare`.
     for (root, machine) in machines {
@@ -68,25 +75,70 @@ fn blueprint(machines: &[(&str, &Machine)]) -> Blueprint {
     )
     .with_contents([format!("+ {}/**", startup::LANES_ROOT)])
     .into();
-    super::blueprint::uncluttered(
-        Horizontal::new([
-            Vertical::new([
-                scene,
-                lanes,
-                Horizontal::new([text, closeup])
-                    .with_column_shares([1.6, 1.0])
+    let playing = TimePanel::new()
+        .with_timeline(STORY_TIMELINE)
+        .with_playback_speed(1.0)
+        .with_play_state(PlayState::Playing);
+    match layout {
+        Layout::Standard => super::blueprint::uncluttered(
+            Horizontal::new([
+                Vertical::new([
+                    scene,
+                    lanes,
+                    Horizontal::new([text, closeup])
+                        .with_column_shares([1.6, 1.0])
+                        .into(),
+                ])
+                .with_row_shares([3.0, 0.9, 2.0])
+                .into(),
+                charts,
+            ])
+            .with_column_shares([1.25, 1.0]),
+            playing,
+        ),
+        Layout::Teacher => super::blueprint::uncluttered(
+            Horizontal::new([
+                Vertical::new([scene, text])
+                    .with_row_shares([3.0, 1.4])
+                    .into(),
+                Vertical::new([charts, closeup])
+                    .with_row_shares([1.3, 1.0])
                     .into(),
             ])
-            .with_row_shares([3.0, 0.9, 2.0])
-            .into(),
-            charts,
-        ])
-        .with_column_shares([1.25, 1.0]),
-        TimePanel::new()
-            .with_timeline(STORY_TIMELINE)
-            .with_playback_speed(1.0)
-            .with_play_state(PlayState::Playing),
-    )
+            .with_column_shares([1.6, 1.0]),
+            playing,
+        ),
+        Layout::Engineer => {
+            let series: Vec<ContainerLike> = CHAPTERS
+                .iter()
+                .filter(|c| c.has_series)
+                .map(|c| {
+                    TimeSeriesView::new(format!("{} · {}", c.number, c.title))
+                        .with_contents([format!("+ {}/**", c.plot_root())])
+                        .into()
+                })
+                .collect();
+            Blueprint::new(
+                Horizontal::new([
+                    Vertical::new([scene, lanes, text])
+                        .with_row_shares([2.0, 0.8, 1.6])
+                        .into(),
+                    Grid::new(series).with_grid_columns(2).into(),
+                ])
+                .with_column_shares([1.0, 1.6]),
+            )
+            .with_auto_views(false)
+            .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
+            .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+            .with_time_panel(
+                TimePanel::new()
+                    .with_timeline(STORY_TIMELINE)
+                    .with_playback_speed(1.0)
+                    .with_state(PanelState::Expanded)
+                    .with_play_state(PlayState::Paused),
+            )
+        }
+    }
 }
 
 /// Logs `markdown` as the chapter's text at its start, headed by its number, title and time
@@ -134,15 +186,9 @@ fn clear_scene(rec: &RecordingStream, chapter: &Chapter) -> Result<(), RecordErr
     Ok(())
 }
 
-/// Writes the demo recording of `demo`, drawn with `machines`, to `sink`; `only` restricts it to
-/// one chapter (1..=7).
-pub fn write_demo(
-    sink: Sink<'_>,
-    demo: &Demo,
-    machines: &DemoMachines<'_>,
-    only: Option<usize>,
-) -> Result<(), RecordError> {
-    let scenes = [
+/// Where each chapter's machines stand in the scene.
+fn scenes<'m>(machines: &DemoMachines<'m>) -> [(&'static str, &'m Machine); 7] {
+    [
         ("/scene/ch1/ordinary", machines.ordinary),
         ("/scene/ch1/lightweight", machines.lightweight),
         ("/scene/ch3/ordinary", machines.ordinary),
@@ -150,8 +196,42 @@ pub fn write_demo(
         ("/scene/ch5/ordinary", machines.ordinary),
         ("/scene/ch6/ordinary", machines.ordinary),
         ("/scene/ch6/lightweight", machines.lightweight),
-    ];
-    let rec = sink::open(sink, "geardyn demo", blueprint(&scenes))?;
+    ]
+}
+
+/// Writes the blueprint file (`.rbl`) that shows the demo recording in `layout`, at `path` (the
+/// caller renames it into place).
+pub fn write_demo_layout(
+    path: &Path,
+    layout: Layout,
+    machines: &DemoMachines<'_>,
+) -> Result<(), RecordError> {
+    write_blueprint_file(path, &blueprint(layout, &scenes(machines)))
+}
+
+/// Writes the demo recording of `demo`, drawn with `machines`, to `sink`, opening in
+/// `about.layout`; `only` restricts it to one chapter (1..=7).
+pub fn write_demo(
+    sink: Sink<'_>,
+    demo: &Demo,
+    machines: &DemoMachines<'_>,
+    only: Option<usize>,
+    about: &About<'_>,
+) -> Result<(), RecordError> {
+    let rec = sink::open(
+        sink,
+        about.title,
+        blueprint(about.layout, &scenes(machines)),
+    )?;
+    properties::log_recording(
+        &rec,
+        about,
+        &[&demo.ordinary.design, &demo.lightweight.design],
+        None,
+    )?;
+    for design in [&demo.ordinary.design, &demo.lightweight.design] {
+        properties::log_design(&rec, design)?;
+    }
     let story = story::Story {
         demo,
         machines: *machines,

@@ -21,6 +21,9 @@ pub struct Chapter {
     pub start_s: f64,
     /// Length on the story timeline (s).
     pub length_s: f64,
+    /// Whether it logs time series under [`Chapter::plot_root`] (the first shows parts and a
+    /// table only).
+    pub has_series: bool,
 }
 
 impl Chapter {
@@ -52,42 +55,49 @@ pub const CHAPTERS: [Chapter; 7] = [
         title: "The machine: ordinary and lightweight",
         start_s: 0.0,
         length_s: 14.0,
+        has_series: false,
     },
     Chapter {
         number: 2,
         title: "One mesh cycle in slow motion",
         start_s: 14.0,
         length_s: 18.0,
+        has_series: true,
     },
     Chapter {
         number: 3,
         title: "Start-up from rest: backlash and bearing clearance",
         start_s: 32.0,
         length_s: 20.0,
+        has_series: true,
     },
     Chapter {
         number: 4,
         title: "The box and base: simulation against the analytic solution",
         start_s: 52.0,
         length_s: 15.0,
+        has_series: true,
     },
     Chapter {
         number: 5,
         title: "Resonance: a run-up through a natural frequency",
         start_s: 67.0,
         length_s: 20.0,
+        has_series: true,
     },
     Chapter {
         number: 6,
         title: "Ordinary against lightweight, side by side",
         start_s: 87.0,
         length_s: 20.0,
+        has_series: true,
     },
     Chapter {
         number: 7,
         title: "The stiffness composite webs really have",
         start_s: 107.0,
         length_s: 20.0,
+        has_series: true,
     },
 ];
 

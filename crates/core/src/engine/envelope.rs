@@ -1,0 +1,214 @@
+//! The min/max envelope of a run's signals: what a plot of a long run keeps.
+//!
+//! The outputs are split into buckets of consecutive outputs; each bucket keeps, per signal,
+//! its smallest and its largest value at the outputs where they occur (one point when they are
+//! the same output). Every extremum of the full-rate signal is kept, at its own time, so a plot
+//! of the envelope reaches every peak the run reached, and the memory and the recording grow
+//! with the number of buckets, not with the number of steps. With one output per bucket the
+//! envelope is the full-rate signal.
+
+use std::ops::ControlFlow;
+
+use super::{Observer, Output, Simulation};
+use crate::model::{PhasorSweep, Response};
+
+/// One signal of a run: its value in an output's response.
+pub type SignalFn = fn(&Response) -> f64;
+
+/// The buckets of a run's envelope: at most this many, so that a recording of any duration
+/// stays about the same size (about 4 points per pixel column of a 4K plot of the whole run).
+pub const MAX_BUCKETS: usize = 16_384;
+
+/// The points one signal keeps, in time order.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SignalPoints {
+    /// Physical time (s).
+    pub t_s: Vec<f64>,
+    /// Dimensionless time τ.
+    pub tau: Vec<f64>,
+    /// The values.
+    pub values: Vec<f64>,
+}
+
+impl SignalPoints {
+    /// How many points.
+    pub fn len(&self) -> usize {
+        self.values.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+
+    fn push(&mut self, p: Point) {
+        self.t_s.push(p.t_s);
+        self.tau.push(p.tau);
+        self.values.push(p.value);
+    }
+}
+
+/// One kept extremum: the output's index in the run (it orders a bucket's two points), its
+/// times and the value.
+#[derive(Debug, Clone, Copy, Default)]
+struct Point {
+    index: u64,
+    t_s: f64,
+    tau: f64,
+    value: f64,
+}
+
+/// The running min/max envelope of `signals` over buckets of `bucket_outputs` outputs.
+///
+/// Each output's response is computed with the time-varying terms taken from a phasor sweep
+/// over the outputs' even spacing (as the RK4 steps take theirs, within 1e-13 of the exact
+/// cosines; re-seeded every 64 outputs) rather than a dozen cosines per output: about 40 ns an
+/// output instead of 500. Without an even spacing (or on a speed ramp) they are exact.
+#[derive(Debug, Clone)]
+pub struct Envelope {
+    signals: Vec<SignalFn>,
+    bucket_outputs: u64,
+    seen: u64,
+    /// The outputs' spacing in τ, when the sweep may be used.
+    spacing_tau: Option<f64>,
+    /// The sweep over the outputs, from the first one.
+    sweep: Option<(f64, PhasorSweep)>,
+    /// The current bucket's minimum and maximum per signal (meaningless before its first
+    /// output: `in_bucket` is 0 then).
+    lo: Vec<Point>,
+    hi: Vec<Point>,
+    /// Outputs seen in the current bucket.
+    in_bucket: u64,
+    /// This output's values, per signal.
+    values: Vec<f64>,
+    /// The kept points, per signal.
+    points: Vec<SignalPoints>,
+}
+
+impl Envelope {
+    /// The envelope of `signals` over a run of `sim` in at most [`MAX_BUCKETS`] buckets
+    /// (`full_rate`: one output per bucket, every output kept).
+    pub fn of(sim: &Simulation, signals: &[SignalFn], full_rate: bool) -> Self {
+        let bucket_outputs = if full_rate {
+            1
+        } else {
+            sim.output_count().div_ceil(MAX_BUCKETS).max(1)
+        };
+        let o = sim.options();
+        Self {
+            spacing_tau: Some(o.dt_tau * o.every as f64),
+            ..Self::with_bucket(signals, bucket_outputs)
+        }
+    }
+
+    /// The envelope of `signals` over buckets of `bucket_outputs` outputs (at least one), every
+    /// response evaluated exactly.
+    pub fn with_bucket(signals: &[SignalFn], bucket_outputs: usize) -> Self {
+        Self {
+            signals: signals.to_vec(),
+            bucket_outputs: bucket_outputs.max(1) as u64,
+            seen: 0,
+            spacing_tau: None,
+            sweep: None,
+            lo: vec![Point::default(); signals.len()],
+            hi: vec![Point::default(); signals.len()],
+            in_bucket: 0,
+            values: vec![0.0; signals.len()],
+            points: vec![SignalPoints::default(); signals.len()],
+        }
+    }
+
+    /// The response of `out`: from the sweep when the outputs are evenly spaced from the
+    /// first, else exact.
+    fn response(&mut self, out: &Output<'_>) -> Response {
+        let model = out.model();
+        let Some(h) = self.spacing_tau else {
+            return out.response();
+        };
+        let (tau0, sweep) = self
+            .sweep
+            .get_or_insert_with(|| (out.tau, model.excitation().sweep(out.tau, h)));
+        let expected = *tau0 + self.seen as f64 * h;
+        let [stage, _, _] = sweep.next_step();
+        match model.excitation().transmission_error_cos(&stage) {
+            Some(cos) if (out.tau - expected).abs() <= 1e-9 * h => {
+                let p = &model.physical;
+                let te = std::array::from_fn(|j| p.transmission_error_m[j] * cos[j]);
+                model.response_with(out.tau, &out.state, &stage, te)
+            }
+            // Uneven outputs or a speed ramp: exact from here on.
+            _ => {
+                self.spacing_tau = None;
+                out.response()
+            }
+        }
+    }
+
+    /// Outputs per bucket.
+    pub fn bucket_outputs(&self) -> usize {
+        self.bucket_outputs as usize
+    }
+
+    /// Closes the last bucket and gives the points of each signal, in the order of the
+    /// signals given.
+    pub fn finish(mut self) -> Vec<SignalPoints> {
+        self.flush();
+        self.points
+    }
+
+    fn flush(&mut self) {
+        if self.in_bucket == 0 {
+            return;
+        }
+        for ((lo, hi), points) in self.lo.iter().zip(&self.hi).zip(&mut self.points) {
+            let (first, second) = if lo.index <= hi.index {
+                (lo, hi)
+            } else {
+                (hi, lo)
+            };
+            points.push(*first);
+            if second.index != first.index {
+                points.push(*second);
+            }
+        }
+        self.in_bucket = 0;
+    }
+}
+
+impl Observer for Envelope {
+    #[inline]
+    fn observe(&mut self, out: &Output<'_>) -> ControlFlow<()> {
+        if self.in_bucket == self.bucket_outputs {
+            self.flush();
+        }
+        let r = self.response(out);
+        for (v, signal) in self.values.iter_mut().zip(&self.signals) {
+            *v = signal(&r);
+        }
+        let here = |value| Point {
+            index: self.seen,
+            t_s: r.t_s,
+            tau: r.tau,
+            value,
+        };
+        if self.in_bucket == 0 {
+            for ((lo, hi), &v) in self.lo.iter_mut().zip(&mut self.hi).zip(&self.values) {
+                *lo = here(v);
+                *hi = here(v);
+            }
+        } else {
+            // A NaN never replaces a number: a diverged run stops before it is plotted.
+            for ((lo, hi), &v) in self.lo.iter_mut().zip(&mut self.hi).zip(&self.values) {
+                if v < lo.value {
+                    *lo = here(v);
+                }
+                if v > hi.value {
+                    *hi = here(v);
+                }
+            }
+        }
+        self.in_bucket += 1;
+        self.seen += 1;
+        ControlFlow::Continue(())
+    }
+}
