@@ -14,7 +14,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use geardyn::design::{Design, Joint};
-use geardyn::model::{InitialCondition, Model, StepPath};
+use geardyn::model::{Batch, FlexibleJoint, InitialCondition, Model, StepPath};
 use geardyn::solver::{Integrator, OdeSystem, Rk4};
 
 const BATCHES: usize = 300;
@@ -31,6 +31,23 @@ fn min_ns_per_step<const N: usize, S: OdeSystem<N>>(systems: &[S], y0: [f64; N])
             for _ in 0..STEPS_PER_BATCH {
                 rk.step();
                 black_box(rk.state());
+            }
+            *best = best.min(start.elapsed().as_secs_f64() * 1e9 / STEPS_PER_BATCH as f64);
+        }
+    }
+    best
+}
+
+/// As [`min_ns_per_step`], for batches of four runs: ns per batch step.
+fn min_ns_per_batch_step(mut batches: Vec<Batch<FlexibleJoint>>, y0: [[f64; 4]; 14]) -> Vec<f64> {
+    let mut ys = vec![y0; batches.len()];
+    let mut best = vec![f64::INFINITY; batches.len()];
+    for _ in 0..BATCHES {
+        for ((b, y), best) in batches.iter_mut().zip(&mut ys).zip(&mut best) {
+            let start = Instant::now();
+            for _ in 0..STEPS_PER_BATCH {
+                b.step(y);
+                black_box(&*y);
             }
             *best = best.min(start.elapsed().as_secs_f64() * 1e9 / STEPS_PER_BATCH as f64);
         }
@@ -71,6 +88,38 @@ fn main() -> anyhow::Result<()> {
     };
     report("flexible", &min_ns_per_step(&sys_f, y0.0));
     report("rigid", &min_ns_per_step(&sys_r, y0.rigid()));
+    // Four runs in the lanes of one batched step (`Batch`), per run-step: an ensemble (one
+    // model, one shared sweep of the stage terms, four starts) and four Q-map cells (four
+    // interference frequencies: a sweep each).
+    let ensemble = [&sys_f[0]; 4];
+    let cells: Vec<_> = (0..4)
+        .map(|i| {
+            let mut p = d.params().clone();
+            p.interference.low_amplitude_n = 1000.0;
+            p.interference.low_frequency_rad_s = 500.0 + 100.0 * i as f64;
+            p.interference.high_amplitude_n = 1000.0;
+            p.interference.high_frequency_rad_s = 8000.0 + 1000.0 * i as f64;
+            Model::new(&p, Joint::Flexible, None).flexible()
+        })
+        .collect();
+    let cells = [&cells[0], &cells[1], &cells[2], &cells[3]];
+    for (what, group) in [("ensemble", ensemble), ("Q-map cells", cells)] {
+        let batches: Vec<_> = paths
+            .iter()
+            .filter_map(|&p| Batch::new(group, [0.0; 4], [0.01; 4]).with_step_path(p))
+            .collect();
+        let ns = min_ns_per_batch_step(batches, y0.0.map(|x| [x; 4]));
+        println!(
+            "batched RK4 step, flexible, 4 runs ({what}): {:.1} ns per run-step ({:.1} ns per \
+             batch step, path {})",
+            ns[0] / 4.0,
+            ns[0],
+            paths[0].name()
+        );
+        for (p, ns) in paths.iter().zip(&ns).skip(1) {
+            println!("  path {}: {:.1} ns per run-step", p.name(), ns / 4.0);
+        }
+    }
     // The computed mesh stiffness: its harmonics advance by the fundamental's phasor, so each
     // costs a complex multiply per stage time and mesh.
     let harmonics = [1u32, 4, 8, 16, 32, 64];

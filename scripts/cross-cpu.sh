@@ -15,5 +15,5 @@ bin=$(cargo test --release --test it --no-run --message-format=json 2>/dev/null 
 [ -x "$bin" ] || { echo "could not build the integration tests" >&2; exit 1; }
 for cpu in Nehalem Haswell; do
     echo "== qemu-x86_64 -cpu $cpu" >&2
-    qemu-x86_64 -cpu "$cpu" "$bin" --test-threads 2 reproducible step_reference
+    qemu-x86_64 -cpu "$cpu" "$bin" --test-threads 2 reproducible step_reference batched_runs
 done

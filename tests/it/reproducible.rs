@@ -170,3 +170,49 @@ fn trajectories_have_the_same_bits_on_every_machine() {
          purpose, check tests/it/step_reference.rs and paste the new hashes into EXPECTED."
     );
 }
+
+/// A Q map's and an ensemble's numbers, computed four runs at a time in the lanes of the
+/// batched step: pinned like the trajectories, so that the batched step's copies (FMA and
+/// portable) are held to the same bits on every CPU (`scripts/cross-cpu.sh` runs this under
+/// emulated CPUs without and with FMA).
+#[test]
+fn batched_q_runs_have_the_same_bits_on_every_machine() {
+    use geardyn::analysis::vr::{Ensemble, QGrid, QMap, QOptions, VrSetup};
+    use geardyn::design::Design;
+    use geardyn::geometry::PartMasses;
+    let wn = 132_621.07;
+    let grid = QGrid::new(
+        (0.03 * wn, 0.15 * wn),
+        (0.004 * wn, 0.012 * wn),
+        3,
+        3,
+        2000.0,
+    )
+    .expect("grid");
+    let options = QOptions {
+        periods: 2,
+        min_transient_s: 0.005,
+        ensemble: Ensemble {
+            runs: 3,
+            spread: 5e-7,
+        },
+        ..QOptions::default()
+    };
+    let d = Design::builtin("ordinary").expect("built-in");
+    let setup = VrSetup::new(&d, &PartMasses::BUILD, options).expect("valid");
+    let map = QMap::compute(&setup, &grid, 0..grid.cells(), None).expect("map");
+    let values: Vec<f64> = map
+        .cases
+        .iter()
+        .flat_map(|c| c.runs.iter().flat_map(|p| [p.q, p.b_s, p.b_c]))
+        .collect();
+    let got = hash_states([&values[..]]);
+    assert_eq!(
+        got, BATCHED_Q_MAP,
+        "\nthe batched Q map's bits changed (got the left side); see EXPECTED above"
+    );
+}
+
+/// FNV-1a of the 3 x 3 map's 27 runs' Q, B_s and B_c; the same before the batched step
+/// (each run alone in the scalar loop).
+const BATCHED_Q_MAP: u64 = 0x8c00_085c_a1d2_e54e;

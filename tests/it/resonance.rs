@@ -657,3 +657,77 @@ fn recording_holds_the_map_image_surface_curves_and_notes() {
             .contains("partial")
     }));
 }
+
+/// Maps and curves run their runs four at a time in the lanes of the batched step
+/// (`geardyn::engine::run_batch`): every run's Q is bit for bit the one it gives alone
+/// (`VrSetup::q_run`, the scalar loop), for a map's cells (each lane its own interference,
+/// step and sweep) and a curve's ensembles (four starts of one model: one shared sweep), on
+/// both joints and with the low load at which the contacts rattle.
+#[test]
+fn batched_runs_equal_each_run_alone_bit_for_bit() {
+    let point_bits = |p: &geardyn::analysis::vr::QPoint| [p.q, p.b_s, p.b_c].map(f64::to_bits);
+    for joint in [Joint::Flexible, Joint::Rigid] {
+        let grid = small_grid();
+        let res = setup(
+            &crate::common::params("ordinary"),
+            QOptions { joint, ..quick() },
+        )
+        .expect("valid");
+        let map = QMap::compute(&res, &grid, 0..grid.cells(), None).expect("map");
+        // Some cells share a step count (and so a batch), or batching was not exercised.
+        let steps: BTreeSet<(u64, usize)> = map
+            .cases
+            .iter()
+            .map(|c| (c.runs[0].dt_tau.to_bits(), c.runs[0].steps_per_period))
+            .collect();
+        assert!(
+            steps.len() < grid.cells(),
+            "{joint}: {} step sizes",
+            steps.len()
+        );
+        for (i, case) in map.cases.iter().enumerate() {
+            let (wh, wl) = grid.cell(i);
+            let alone = res.q_run(wh, wl, grid.f_high_n, 0.0).expect("a run");
+            assert_eq!(
+                point_bits(&case.runs[0]),
+                point_bits(&alone),
+                "{joint}, cell {i}"
+            );
+        }
+    }
+    let mut light = crate::common::params("ordinary");
+    light.load.input_torque_n_m = 0.2;
+    let res = setup(
+        &light,
+        QOptions {
+            ensemble: Ensemble {
+                runs: 6,
+                spread: 5e-7,
+            },
+            ..quick()
+        },
+    )
+    .expect("valid");
+    let curve = QCurve::compute(&res, 0.02 * WN, 0.008 * WN, &[0.0, 5000.0], None).expect("curve");
+    for case in &curve.cases {
+        for run in &case.runs {
+            let alone = res
+                .q_run(
+                    run.omega_h_rad_s,
+                    run.omega_l_rad_s,
+                    run.f_high_n,
+                    run.start_offset,
+                )
+                .expect("a run");
+            assert_eq!(
+                point_bits(run),
+                point_bits(&alone),
+                "offset {}",
+                run.start_offset
+            );
+        }
+        // The ensemble's runs differ (a chaotic regime), so equal bits are not a coincidence.
+        let qs: BTreeSet<u64> = case.runs.iter().map(|r| r.q.to_bits()).collect();
+        assert!(qs.len() > 1, "{:?}", case.runs);
+    }
+}

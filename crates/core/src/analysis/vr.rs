@@ -23,7 +23,8 @@ use rayon::prelude::*;
 
 use crate::design::{Design, DesignParams, Joint};
 use crate::engine::{
-    Horizon, IntegratorKind, Output, SimOptions, Simulation, SimulationError, step_limit,
+    BATCH_LANES, Horizon, IntegratorKind, Observer, Output, RunReport, SimOptions, Simulation,
+    SimulationError, Start, run_batch, step_limit,
 };
 use crate::error::{ErrorKind, Kinded, OptionField};
 use crate::model::{Dof, InitialCondition, LumpedMasses, MassError, MassResolver, Model};
@@ -459,6 +460,19 @@ impl VrSetup {
         f_high_n: f64,
         start_offset: f64,
     ) -> Result<QPoint, VrError> {
+        let mut plan = self.plan(omega_h_rad_s, omega_l_rad_s, f_high_n, start_offset)?;
+        let report = plan.sim.run_from(plan.start, &mut plan.watch);
+        plan.finish(report)
+    }
+
+    /// The simulation of one run, its start and what watches it, not yet run.
+    fn plan(
+        &self,
+        omega_h_rad_s: f64,
+        omega_l_rad_s: f64,
+        f_high_n: f64,
+        start_offset: f64,
+    ) -> Result<QRun, VrError> {
         if !(omega_l_rad_s.is_finite() && omega_l_rad_s > 0.0) {
             return Err(bad(
                 OptionField::OmegaL,
@@ -514,32 +528,135 @@ impl VrSetup {
             },
         )
         .map_err(fail)?;
-        let first = (k * n) as u64;
-        let dof = o.output;
-        let mut proj = Projector::new(n, o.periods);
         let mut start = sim.initial();
         start.state.0[Dof::Delta1.index()] += start_offset;
-        sim.run_from(start, &mut |out: &Output<'_>| {
-            if out.step >= first {
-                proj.push(out.state.position(dof));
-            }
-            std::ops::ControlFlow::Continue(())
+        Ok(QRun {
+            sim,
+            start,
+            watch: Watch {
+                first: (k * n) as u64,
+                dof: o.output,
+                proj: Projector::new(n, o.periods),
+            },
+            point: QPoint {
+                omega_h_rad_s,
+                omega_l_rad_s,
+                f_high_n,
+                q: f64::NAN,
+                b_s: f64::NAN,
+                b_c: f64::NAN,
+                dt_tau,
+                steps_per_period: n,
+                transient_periods: k,
+                start_offset,
+            },
+            f_low: self.f_low,
         })
-        .map_err(fail)?;
-        let (b_s, b_c) = proj.coefficients();
+    }
+}
+
+/// What watches a Q run: the output coordinate projected after the transient.
+#[derive(Debug, Clone)]
+struct Watch {
+    first: u64,
+    dof: Dof,
+    proj: Projector,
+}
+
+impl Observer for Watch {
+    #[inline]
+    fn observe(&mut self, out: &Output<'_>) -> std::ops::ControlFlow<()> {
+        if out.step >= self.first {
+            self.proj.push(out.state.position(self.dof));
+        }
+        std::ops::ControlFlow::Continue(())
+    }
+}
+
+/// One Q run set up: its simulation, start and observer, and the point it will measure.
+struct QRun {
+    sim: Simulation,
+    start: Start,
+    watch: Watch,
+    point: QPoint,
+    f_low: f64,
+}
+
+impl QRun {
+    /// The measured point, from the run's report.
+    fn finish(self, report: Result<RunReport, SimulationError>) -> Result<QPoint, VrError> {
+        let p = self.point;
+        report.map_err(|source| VrError::Simulation {
+            omega_h_rad_s: p.omega_h_rad_s,
+            omega_l_rad_s: p.omega_l_rad_s,
+            f_high_n: p.f_high_n,
+            source,
+        })?;
+        let (b_s, b_c) = self.watch.proj.coefficients();
         Ok(QPoint {
-            omega_h_rad_s,
-            omega_l_rad_s,
-            f_high_n,
             q: crate::math::hypot(b_s, b_c) / self.f_low,
             b_s,
             b_c,
-            dt_tau,
-            steps_per_period: n,
-            transient_periods: k,
-            start_offset,
+            ..p
         })
     }
+}
+
+/// Runs set up at a time by [`compute_cases`]: enough for every thread's batches, few enough
+/// that their simulations stay small beside the machine's memory.
+const PLAN_CHUNK_RUNS: usize = 4096;
+
+/// Runs `plans` (any number) in batches of up to [`BATCH_LANES`] runs of the same step count,
+/// in parallel, and returns their points in the plans' order. Each run's point is bit for bit
+/// what it gives alone ([`run_batch`]), so how runs are grouped changes only the speed.
+fn run_plans(plans: Vec<QRun>, done: impl Fn(usize) + Sync) -> Vec<Result<QPoint, VrError>> {
+    // Groups of equal step counts (batchable), in the plans' order within each group.
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    let mut open: std::collections::BTreeMap<u64, usize> = std::collections::BTreeMap::new();
+    for (i, p) in plans.iter().enumerate() {
+        let key = p.sim.steps();
+        match open.get(&key) {
+            Some(&g) if groups[g].len() < BATCH_LANES => groups[g].push(i),
+            _ => {
+                open.insert(key, groups.len());
+                groups.push(vec![i]);
+            }
+        }
+    }
+    let mut slots: Vec<Option<QRun>> = plans.into_iter().map(Some).collect();
+    let batches: Vec<Vec<(usize, QRun)>> = groups
+        .iter()
+        .map(|g| {
+            g.iter()
+                .filter_map(|&i| slots[i].take().map(|p| (i, p)))
+                .collect()
+        })
+        .collect();
+    let mut points: Vec<(usize, Result<QPoint, VrError>)> = batches
+        .into_par_iter()
+        .flat_map_iter(|batch| {
+            let (index, plans): (Vec<usize>, Vec<QRun>) = batch.into_iter().unzip();
+            let mut runs: Vec<(&Simulation, Start, Watch)> = plans
+                .iter()
+                .map(|p| (&p.sim, p.start, p.watch.clone()))
+                .collect();
+            let reports = run_batch(&mut runs);
+            let watches: Vec<Watch> = runs.into_iter().map(|r| r.2).collect();
+            let out: Vec<(usize, Result<QPoint, VrError>)> = index
+                .into_iter()
+                .zip(plans)
+                .zip(watches.into_iter().zip(reports))
+                .map(|((i, mut plan), (watch, report))| {
+                    plan.watch = watch;
+                    done(i);
+                    (i, plan.finish(report))
+                })
+                .collect();
+            out
+        })
+        .collect();
+    points.sort_by_key(|(i, _)| *i);
+    points.into_iter().map(|(_, p)| p).collect()
 }
 
 /// An evenly spaced list of values from `min` to `max` inclusive (`count` ≥ 1; one value = min).
@@ -626,17 +743,33 @@ fn compute_cases(
 ) -> Result<Vec<QCase>, VrError> {
     let offsets = res.options.ensemble.offsets();
     let runs = offsets.len();
-    let points = (0..cases.len() * runs)
-        .into_par_iter()
-        .map(|i| {
-            let (wh, wl, fh) = cases[i / runs];
-            let p = res.q_run(wh, wl, fh, offsets[i % runs]);
-            if let (Some(f), true) = (progress, i % runs == runs - 1) {
-                f();
-            }
-            p
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    // A case is done when its last run is.
+    let left: Vec<std::sync::atomic::AtomicUsize> = (0..cases.len())
+        .map(|_| std::sync::atomic::AtomicUsize::new(runs))
+        .collect();
+    let done = |i: usize| {
+        if left[i / runs].fetch_sub(1, std::sync::atomic::Ordering::Relaxed) == 1
+            && let Some(f) = progress
+        {
+            f();
+        }
+    };
+    // Set up and run in chunks, so that a big map holds a chunk's simulations at a time.
+    let total = cases.len() * runs;
+    let mut points = Vec::with_capacity(total);
+    for chunk in (0..total).collect::<Vec<_>>().chunks(PLAN_CHUNK_RUNS) {
+        let plans = chunk
+            .par_iter()
+            .map(|&i| {
+                let (wh, wl, fh) = cases[i / runs];
+                res.plan(wh, wl, fh, offsets[i % runs])
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let first = chunk[0];
+        for p in run_plans(plans, |j| done(first + j)) {
+            points.push(p?);
+        }
+    }
     Ok(points
         .chunks(runs)
         .map(|c| QCase { runs: c.to_vec() })

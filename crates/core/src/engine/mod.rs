@@ -9,6 +9,7 @@
 //! does not grow with the duration. [`warnings`] lists the legal but suspicious values of a
 //! simulation (a coarse step, resonance, a floating shaft, heavy damping).
 
+mod batch;
 mod envelope;
 mod observers;
 mod options;
@@ -17,6 +18,7 @@ mod step_limit;
 mod summary;
 mod warnings;
 
+pub use batch::{BATCH_LANES, batchable, run_batch};
 pub use envelope::{Envelope, MAX_BUCKETS, SignalFn, SignalPoints};
 pub use observers::{
     CollectError, Collected, ContactChanges, CsvRows, Sampler, StateSampler, StopFlag, collect,

@@ -50,7 +50,7 @@ pub struct Output<'a> {
     pub state: ReducedState,
     /// Steps taken from the run's start to this output (0 for the start).
     pub step: u64,
-    model: &'a Model,
+    pub(super) model: &'a Model,
 }
 
 impl Output<'_> {
@@ -410,7 +410,7 @@ impl Simulation {
         while k <= self.steps {
             let tau = tau0 + k as f64 * h;
             let y = integ
-                .advance_to(tau)
+                .advance_to_step(tau, k)
                 .map_err(|stop| SimulationError::Stopped {
                     t_s: integ.tau() / wn,
                     stop,

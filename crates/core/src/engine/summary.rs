@@ -167,12 +167,7 @@ impl RunningSummary {
         contact: &[Contact; 5],
         mesh_force_n: [f64; 2],
     ) {
-        for (p, x) in self.peak.iter_mut().zip(v) {
-            let a = x.abs();
-            if a > *p {
-                *p = a;
-            }
-        }
+        self.push_peaks(v);
         if t_s < self.window_start_s {
             return;
         }
@@ -189,6 +184,17 @@ impl RunningSummary {
                 Contact::Separated => self.separated[k] += 1,
                 Contact::Back => self.back[k] += 1,
                 Contact::Drive => {}
+            }
+        }
+    }
+
+    /// The start-up peaks of one output's displacements.
+    #[inline]
+    fn push_peaks(&mut self, v: [f64; 7]) {
+        for (p, x) in self.peak.iter_mut().zip(v) {
+            let a = x.abs();
+            if a > *p {
+                *p = a;
             }
         }
     }
@@ -213,12 +219,15 @@ impl RunningSummary {
 impl Observer for RunningSummary {
     #[inline]
     fn observe(&mut self, o: &Output<'_>) -> ControlFlow<()> {
-        self.push_values(
-            o.t_s(),
-            o.displacements_m(),
-            &o.contacts(),
-            o.mesh_forces_n(),
-        );
+        let t_s = o.t_s();
+        let v = o.displacements_m();
+        if t_s < self.window_start_s {
+            // Before the window only the start-up peak counts: the contacts and the mesh
+            // forces (two cosines each output) are not needed.
+            self.push_peaks(v);
+        } else {
+            self.push_values(t_s, v, &o.contacts(), o.mesh_forces_n());
+        }
         ControlFlow::Continue(())
     }
 }

@@ -13,11 +13,15 @@
 //! The path is chosen once, when a model is built, from the features the CPU reports; the step
 //! is then one call into a copy of the same code compiled for those features.
 //!
-//! One of the two modules allowed `unsafe` (the SIMD intrinsics of the fused step).
+//! One of the two modules allowed `unsafe` (the SIMD intrinsics of the fused steps).
 #![allow(unsafe_code)]
 
+use std::ops::{Add, Div, Mul, Sub};
+
 use super::excitation::PhasorSweep;
-use super::pair::F2;
+#[cfg(target_arch = "x86_64")]
+use super::pair::F4;
+use super::pair::{F2, F4Portable, P2};
 
 /// Which compiled copy of the fused RK4 step a model runs. All give the same bits for the same
 /// state and stage terms.
@@ -91,6 +95,272 @@ impl MulAdd for Hardware {
     }
 }
 
+/// The arithmetic a fused step is written in, once for one run and for four side by side:
+/// scalars `S` (one value of each run) and pairs `P` (two equations of each run), with
+/// multiply-adds rounded once and the dead zone. For one run ([`One`]) a scalar is an `f64` and
+/// a pair an [`F2`]; for four ([`FourFma`], [`FourPortable`]) a scalar holds the four runs'
+/// values in lanes and a pair two such. Every operation is lane by lane IEEE arithmetic, so
+/// each run of four gives the same bits as that run alone.
+pub(crate) trait Arith: Copy {
+    /// One value of each run.
+    type S: Copy
+        + Add<Output = Self::S>
+        + Sub<Output = Self::S>
+        + Mul<Output = Self::S>
+        + Div<Output = Self::S>;
+    /// Two values of each run.
+    type P: Copy + Add<Output = Self::P> + Sub<Output = Self::P> + Mul<Output = Self::P>;
+    /// `x` in every run.
+    fn s(self, x: f64) -> Self::S;
+    /// a·b + c, rounded once.
+    fn fma(self, a: Self::S, b: Self::S, c: Self::S) -> Self::S;
+    /// a·b + c in both lanes of the pairs, rounded once.
+    fn f2(self, a: Self::P, b: Self::P, c: Self::P) -> Self::P;
+    /// The pair (lo, hi).
+    fn pair(self, lo: Self::S, hi: Self::S) -> Self::P;
+    /// The first of a pair.
+    fn lo(self, p: Self::P) -> Self::S;
+    /// The second of a pair.
+    fn hi(self, p: Self::P) -> Self::S;
+    /// (x, x).
+    fn splat(self, x: Self::S) -> Self::P;
+    /// The dead zone of [`crate::model::dead_zone`], given -β and β.
+    fn dz(self, u: Self::S, neg_beta: Self::S, beta: Self::S) -> Self::S;
+    /// The dead zone in both lanes of the pairs.
+    fn dz2(self, u: Self::P, neg_beta: Self::P, beta: Self::P) -> Self::P;
+}
+
+/// The arithmetic of four runs, whose scalars load from and store to four plain lanes.
+pub(crate) trait Arith4: Arith {
+    /// Four runs' values.
+    fn load(self, x: [f64; 4]) -> Self::S;
+    /// Back to plain lanes.
+    fn store(self, x: Self::S) -> [f64; 4];
+}
+
+/// One run, its multiply-adds through `M`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct One<M>(pub(crate) M);
+
+impl<M: MulAdd> Arith for One<M> {
+    type S = f64;
+    type P = F2;
+
+    #[inline(always)]
+    fn s(self, x: f64) -> f64 {
+        x
+    }
+
+    #[inline(always)]
+    fn fma(self, a: f64, b: f64, c: f64) -> f64 {
+        a.mul_add(b, c)
+    }
+
+    #[inline(always)]
+    fn f2(self, a: F2, b: F2, c: F2) -> F2 {
+        self.0.f2(a, b, c)
+    }
+
+    #[inline(always)]
+    fn pair(self, lo: f64, hi: f64) -> F2 {
+        F2::new(lo, hi)
+    }
+
+    #[inline(always)]
+    fn lo(self, p: F2) -> f64 {
+        p.lo()
+    }
+
+    #[inline(always)]
+    fn hi(self, p: F2) -> f64 {
+        p.hi()
+    }
+
+    #[inline(always)]
+    fn splat(self, x: f64) -> F2 {
+        F2::splat(x)
+    }
+
+    #[inline(always)]
+    fn dz(self, u: f64, neg_beta: f64, beta: f64) -> f64 {
+        // The two compare-selects of `dead_zone`, -β given.
+        let c = if u < neg_beta { neg_beta } else { u };
+        let c = if c > beta { beta } else { c };
+        u - c
+    }
+
+    #[inline(always)]
+    fn dz2(self, u: F2, neg_beta: F2, beta: F2) -> F2 {
+        u.dead_zone(neg_beta, beta)
+    }
+}
+
+/// Four runs in the lanes of AVX registers, with the FMA instruction. Only [`Dispatch`] makes
+/// one (from a [`Hardware`], the proof of FMA and AVX).
+#[cfg(target_arch = "x86_64")]
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct FourFma(Hardware);
+
+#[cfg(target_arch = "x86_64")]
+impl Arith for FourFma {
+    type S = F4;
+    type P = P2<F4>;
+
+    #[inline(always)]
+    fn s(self, x: f64) -> F4 {
+        // SAFETY: a `FourFma` holds the proof of AVX.
+        unsafe { F4::splat(x) }
+    }
+
+    #[inline(always)]
+    fn fma(self, a: F4, b: F4, c: F4) -> F4 {
+        // SAFETY: a `FourFma` holds the proof of FMA.
+        unsafe { a.fmadd(b, c) }
+    }
+
+    #[inline(always)]
+    fn f2(self, a: P2<F4>, b: P2<F4>, c: P2<F4>) -> P2<F4> {
+        P2 {
+            lo: self.fma(a.lo, b.lo, c.lo),
+            hi: self.fma(a.hi, b.hi, c.hi),
+        }
+    }
+
+    #[inline(always)]
+    fn pair(self, lo: F4, hi: F4) -> P2<F4> {
+        P2 { lo, hi }
+    }
+
+    #[inline(always)]
+    fn lo(self, p: P2<F4>) -> F4 {
+        p.lo
+    }
+
+    #[inline(always)]
+    fn hi(self, p: P2<F4>) -> F4 {
+        p.hi
+    }
+
+    #[inline(always)]
+    fn splat(self, x: F4) -> P2<F4> {
+        P2 { lo: x, hi: x }
+    }
+
+    #[inline(always)]
+    fn dz(self, u: F4, neg_beta: F4, beta: F4) -> F4 {
+        u.dead_zone(neg_beta, beta)
+    }
+
+    #[inline(always)]
+    fn dz2(self, u: P2<F4>, neg_beta: P2<F4>, beta: P2<F4>) -> P2<F4> {
+        P2 {
+            lo: u.lo.dead_zone(neg_beta.lo, beta.lo),
+            hi: u.hi.dead_zone(neg_beta.hi, beta.hi),
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Arith4 for FourFma {
+    #[inline(always)]
+    fn load(self, x: [f64; 4]) -> F4 {
+        // SAFETY: a `FourFma` holds the proof of AVX.
+        unsafe { F4::from_array(x) }
+    }
+
+    #[inline(always)]
+    fn store(self, x: F4) -> [f64; 4] {
+        x.to_array()
+    }
+}
+
+/// Four runs in plain lanes, [`f64::mul_add`] lane by lane: valid on any CPU.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct FourPortable;
+
+impl Arith for FourPortable {
+    type S = F4Portable;
+    type P = P2<F4Portable>;
+
+    #[inline(always)]
+    fn s(self, x: f64) -> F4Portable {
+        F4Portable([x; 4])
+    }
+
+    #[inline(always)]
+    fn fma(self, a: F4Portable, b: F4Portable, c: F4Portable) -> F4Portable {
+        a.mul_add(b, c)
+    }
+
+    #[inline(always)]
+    fn f2(self, a: Self::P, b: Self::P, c: Self::P) -> Self::P {
+        P2 {
+            lo: a.lo.mul_add(b.lo, c.lo),
+            hi: a.hi.mul_add(b.hi, c.hi),
+        }
+    }
+
+    #[inline(always)]
+    fn pair(self, lo: F4Portable, hi: F4Portable) -> Self::P {
+        P2 { lo, hi }
+    }
+
+    #[inline(always)]
+    fn lo(self, p: Self::P) -> F4Portable {
+        p.lo
+    }
+
+    #[inline(always)]
+    fn hi(self, p: Self::P) -> F4Portable {
+        p.hi
+    }
+
+    #[inline(always)]
+    fn splat(self, x: F4Portable) -> Self::P {
+        P2 { lo: x, hi: x }
+    }
+
+    #[inline(always)]
+    fn dz(self, u: F4Portable, neg_beta: F4Portable, beta: F4Portable) -> F4Portable {
+        u.dead_zone(neg_beta, beta)
+    }
+
+    #[inline(always)]
+    fn dz2(self, u: Self::P, neg_beta: Self::P, beta: Self::P) -> Self::P {
+        P2 {
+            lo: u.lo.dead_zone(neg_beta.lo, beta.lo),
+            hi: u.hi.dead_zone(neg_beta.hi, beta.hi),
+        }
+    }
+}
+
+impl Arith4 for FourPortable {
+    #[inline(always)]
+    fn load(self, x: [f64; 4]) -> F4Portable {
+        F4Portable(x)
+    }
+
+    #[inline(always)]
+    fn store(self, x: F4Portable) -> [f64; 4] {
+        x.0
+    }
+}
+
+/// A batched fused RK4 step of four runs, written once over [`Arith4`], which [`Dispatch`]
+/// runs compiled for the CPU.
+pub(crate) trait FusedStep4<const N: usize> {
+    /// The per-step stage terms of the four runs (their sweeps).
+    type Sweeps;
+    /// One classical RK4 step of `h[r]` for each run r, in place: `y[i][r]` is state i of run r.
+    fn fused_step4<A: Arith4>(
+        &self,
+        a: A,
+        sweeps: &mut Self::Sweeps,
+        h: [f64; 4],
+        y: &mut [[f64; 4]; N],
+    );
+}
+
 /// A fused RK4 step written once over [`MulAdd`], which [`Dispatch`] runs compiled for the CPU.
 pub(crate) trait FusedStep<const N: usize> {
     /// One classical RK4 step of `h` from `y`, in place, with the stage terms from `sweep`.
@@ -155,6 +425,38 @@ impl Dispatch {
             Kind::Portable => s.fused_step(Portable, sweep, h, y),
         }
     }
+}
+
+impl Dispatch {
+    /// The batched step of `s` through this path.
+    #[inline(always)]
+    pub(crate) fn step4<const N: usize, S: FusedStep4<N>>(
+        self,
+        s: &S,
+        sweeps: &mut S::Sweeps,
+        h: [f64; 4],
+        y: &mut [[f64; 4]; N],
+    ) {
+        match self.0 {
+            // SAFETY: as in `Dispatch::step`.
+            #[cfg(target_arch = "x86_64")]
+            Kind::Fma(m) => unsafe { step4_fma(s, FourFma(m), sweeps, h, y) },
+            Kind::Portable => s.fused_step4(FourPortable, sweeps, h, y),
+        }
+    }
+}
+
+/// The batched step compiled with FMA (and the AVX it implies).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma")]
+fn step4_fma<const N: usize, S: FusedStep4<N>>(
+    s: &S,
+    a: FourFma,
+    sweeps: &mut S::Sweeps,
+    h: [f64; 4],
+    y: &mut [[f64; 4]; N],
+) {
+    s.fused_step4(a, sweeps, h, y);
 }
 
 /// The step compiled with FMA (and the AVX it implies).

@@ -4,6 +4,7 @@
 //! form, [`Reduced`] (with the [`FlexibleJoint`] or the [`RigidJoint`]) is the solver's ODE system, and
 //! [`PhysicalForm`] is the 8-DOF form used to cross-check them.
 
+mod batch;
 mod coefficients;
 mod element;
 mod excitation;
@@ -17,6 +18,7 @@ mod reduced;
 mod response;
 mod state;
 
+pub use batch::Batch;
 pub use coefficients::{
     Dimensionless, FALLBACK_LENGTH_SCALE_M, LumpedMasses, Physical, STANDARD_GRAVITY_M_PER_S2,
 };

@@ -1,4 +1,6 @@
-//! Two f64 lanes, for the fused RK4 steps of the reduced models.
+//! SIMD lanes for the fused RK4 steps of the reduced models: two f64 lanes ([`F2`]) for the
+//! pairs of one run's equations, and four ([`F4`], [`F4Portable`]) for four runs side by side,
+//! each of whose pairs is a [`P2`] of two of them.
 //!
 //! The reduced equations come in pairs that share their form (mesh 1 and 2, bearings 1 and 2,
 //! the accelerations of the shafts), and the states pair up the same way. Writing those pairs
@@ -209,6 +211,150 @@ impl Mul for F2 {
         F2::mul(self, r)
     }
 }
+
+/// Four lanes as one AVX register: four runs' values of one quantity. Only the batched step's
+/// FMA copy makes them ([`crate::model::fma`]), inside code compiled with AVX and FMA, after
+/// the CPU has reported both; holding one is the proof that its instructions can run.
+#[cfg(target_arch = "x86_64")]
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct F4(std::arch::x86_64::__m256d);
+
+#[cfg(target_arch = "x86_64")]
+impl F4 {
+    /// # Safety
+    /// The CPU must have AVX.
+    #[inline(always)]
+    pub(crate) unsafe fn from_array(a: [f64; 4]) -> Self {
+        // SAFETY: the caller's.
+        Self(unsafe { std::arch::x86_64::_mm256_loadu_pd(a.as_ptr()) })
+    }
+
+    /// # Safety
+    /// The CPU must have AVX.
+    #[inline(always)]
+    pub(crate) unsafe fn splat(x: f64) -> Self {
+        // SAFETY: the caller's.
+        Self(unsafe { std::arch::x86_64::_mm256_set1_pd(x) })
+    }
+
+    #[inline(always)]
+    pub(crate) fn to_array(self) -> [f64; 4] {
+        let mut out = [0.0; 4];
+        // SAFETY: an F4 exists only on a CPU with AVX (see the type).
+        unsafe { std::arch::x86_64::_mm256_storeu_pd(out.as_mut_ptr(), self.0) };
+        out
+    }
+
+    /// self · b + c in every lane, rounded once.
+    ///
+    /// # Safety
+    /// The CPU must have FMA.
+    #[inline(always)]
+    pub(crate) unsafe fn fmadd(self, b: F4, c: F4) -> F4 {
+        // SAFETY: the caller's.
+        F4(unsafe { std::arch::x86_64::_mm256_fmadd_pd(self.0, b.0, c.0) })
+    }
+
+    /// The dead zone in every lane, as [`F2::dead_zone`]: `maxpd` and `minpd` are its two
+    /// compare-selects exactly.
+    #[inline(always)]
+    pub(crate) fn dead_zone(self, neg_beta: F4, beta: F4) -> F4 {
+        use std::arch::x86_64::{_mm256_max_pd, _mm256_min_pd, _mm256_sub_pd};
+        // SAFETY: an F4 exists only on a CPU with AVX.
+        unsafe {
+            let c = _mm256_max_pd(neg_beta.0, self.0);
+            let c = _mm256_min_pd(beta.0, c);
+            F4(_mm256_sub_pd(self.0, c))
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+macro_rules! f4_op {
+    ($trait:ident, $method:ident, $intrinsic:ident) => {
+        impl std::ops::$trait for F4 {
+            type Output = F4;
+            #[inline(always)]
+            fn $method(self, r: F4) -> F4 {
+                // SAFETY: an F4 exists only on a CPU with AVX (see the type).
+                F4(unsafe { std::arch::x86_64::$intrinsic(self.0, r.0) })
+            }
+        }
+    };
+}
+#[cfg(target_arch = "x86_64")]
+f4_op!(Add, add, _mm256_add_pd);
+#[cfg(target_arch = "x86_64")]
+f4_op!(Sub, sub, _mm256_sub_pd);
+#[cfg(target_arch = "x86_64")]
+f4_op!(Mul, mul, _mm256_mul_pd);
+#[cfg(target_arch = "x86_64")]
+f4_op!(Div, div, _mm256_div_pd);
+
+/// Four plain lanes, each operation lane by lane: the batched step on any CPU.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct F4Portable(pub(crate) [f64; 4]);
+
+impl F4Portable {
+    /// The dead zone of [`crate::model::dead_zone`] in every lane, given -β and β.
+    #[inline(always)]
+    pub(crate) fn dead_zone(self, neg_beta: Self, beta: Self) -> Self {
+        Self(std::array::from_fn(|i| {
+            let u = self.0[i];
+            let c = if u < neg_beta.0[i] { neg_beta.0[i] } else { u };
+            let c = if c > beta.0[i] { beta.0[i] } else { c };
+            u - c
+        }))
+    }
+
+    /// self · b + c in every lane, rounded once, as [`f64::mul_add`].
+    #[inline(always)]
+    pub(crate) fn mul_add(self, b: Self, c: Self) -> Self {
+        Self(std::array::from_fn(|i| self.0[i].mul_add(b.0[i], c.0[i])))
+    }
+}
+
+macro_rules! f4_portable_op {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl std::ops::$trait for F4Portable {
+            type Output = F4Portable;
+            #[inline(always)]
+            fn $method(self, r: F4Portable) -> F4Portable {
+                F4Portable(std::array::from_fn(|i| self.0[i] $op r.0[i]))
+            }
+        }
+    };
+}
+f4_portable_op!(Add, add, +);
+f4_portable_op!(Sub, sub, -);
+f4_portable_op!(Mul, mul, *);
+f4_portable_op!(Div, div, /);
+
+/// A pair of equations of four runs: `lo` holds the first equation of every run, `hi` the
+/// second (what an [`F2`] holds for one run).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct P2<Q> {
+    pub(crate) lo: Q,
+    pub(crate) hi: Q,
+}
+
+macro_rules! p2_op {
+    ($trait:ident, $method:ident) => {
+        impl<Q: std::ops::$trait<Output = Q>> std::ops::$trait for P2<Q> {
+            type Output = P2<Q>;
+            #[inline(always)]
+            fn $method(self, r: P2<Q>) -> P2<Q> {
+                P2 {
+                    lo: self.lo.$method(r.lo),
+                    hi: self.hi.$method(r.hi),
+                }
+            }
+        }
+    };
+}
+p2_op!(Add, add);
+p2_op!(Sub, sub);
+p2_op!(Mul, mul);
 
 #[cfg(test)]
 mod tests {

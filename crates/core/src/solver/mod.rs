@@ -23,6 +23,15 @@ pub trait Integrator<const N: usize> {
     fn state(&self) -> &[f64; N];
     /// Advances to `tau_target` (≥ the current output time) and returns the state there.
     fn advance_to(&mut self, tau_target: f64) -> Result<[f64; N], Stop>;
+    /// Advances to `tau_target`, which is `steps` fixed steps from the start of a fixed-step
+    /// integrator's grid: the same as [`Integrator::advance_to`] (the default), without the
+    /// division and rounding that find the step count from the time (per output, they cost
+    /// a fixed-step run a tenth of its time).
+    #[inline]
+    fn advance_to_step(&mut self, tau_target: f64, steps: u64) -> Result<[f64; N], Stop> {
+        let _ = steps;
+        self.advance_to(tau_target)
+    }
     /// Counts of work done so far.
     fn stats(&self) -> SolverStats;
 }

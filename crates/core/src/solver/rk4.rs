@@ -101,6 +101,22 @@ impl<const N: usize, S: OdeSystem<N>> Integrator<N> for Rk4<'_, N, S> {
         Ok(self.y)
     }
 
+    /// Steps until `steps` steps are taken (`tau_target` is τ0 + steps h).
+    #[inline]
+    fn advance_to_step(&mut self, tau_target: f64, steps: u64) -> Result<[f64; N], Stop> {
+        if steps < self.n {
+            return Err(Stop::Backwards {
+                requested: tau_target,
+                reached: self.tau(),
+            });
+        }
+        while self.n < steps {
+            self.step();
+            check_finite(self.tau(), &self.y)?;
+        }
+        Ok(self.y)
+    }
+
     fn stats(&self) -> SolverStats {
         SolverStats {
             steps: self.n,

@@ -1,0 +1,192 @@
+//! Up to four simulations run side by side in the lanes of the batched RK4 step
+//! ([`crate::model::Batch`]): the run loop of [`Simulation::run_from`] for each, with each
+//! run's outputs handed to its own observer. Every run's outputs are bit for bit those it gives
+//! alone, so batching is a matter of speed only.
+
+use std::ops::ControlFlow;
+
+use super::{
+    IntegratorKind, Observer, Outcome, Output, RunReport, Simulation, SimulationError, Start,
+};
+use crate::design::Joint;
+use crate::model::{Batch, ReducedState};
+use crate::solver::{SolverStats, check_finite};
+
+/// How many runs one batched step holds.
+pub const BATCH_LANES: usize = 4;
+
+/// Whether `sims` can share one batched loop: all RK4, one joint, the same step count and
+/// output interval (their models, steps and starts may differ).
+pub fn batchable(sims: &[&Simulation]) -> bool {
+    let Some(first) = sims.first() else {
+        return false;
+    };
+    sims.len() <= BATCH_LANES
+        && sims.iter().all(|s| {
+            s.options().integrator == IntegratorKind::Rk4
+                && s.joint() == first.joint()
+                && s.steps() == first.steps()
+                && s.options().every == first.options().every
+        })
+}
+
+/// One lane's progress.
+struct Lane {
+    outputs: usize,
+    steps: u64,
+    last: Start,
+    done: Option<Result<RunReport, SimulationError>>,
+}
+
+/// Runs each simulation of `runs` from its start, handing its outputs to its observer, and
+/// returns each run's report, as [`Simulation::run_from`] would. Runs that [`batchable`]
+/// accepts share the batched step; otherwise each runs alone.
+pub fn run_batch<O: Observer>(
+    runs: &mut [(&Simulation, Start, O)],
+) -> Vec<Result<RunReport, SimulationError>> {
+    let sims: Vec<&Simulation> = runs.iter().map(|r| r.0).collect();
+    if runs.len() < 2 || !batchable(&sims) {
+        return runs
+            .iter_mut()
+            .map(|(sim, start, observer)| sim.run_from(*start, observer))
+            .collect();
+    }
+    match sims[0].joint() {
+        Joint::Flexible => {
+            let systems: Vec<_> = sims.iter().map(|s| s.model().flexible()).collect();
+            let lanes: [_; BATCH_LANES] =
+                std::array::from_fn(|r| &systems[r.min(systems.len() - 1)]);
+            let (tau0, h) = lanes_of(runs);
+            let mut batch = Batch::new(lanes, tau0, h);
+            drive(
+                runs,
+                |y: &mut [[f64; 4]; 14]| batch.step(y),
+                |s: &ReducedState| s.0,
+                |y: &[f64; 14]| ReducedState(*y),
+            )
+        }
+        Joint::Rigid => {
+            let systems: Vec<_> = sims.iter().map(|s| s.model().rigid()).collect();
+            let lanes: [_; BATCH_LANES] =
+                std::array::from_fn(|r| &systems[r.min(systems.len() - 1)]);
+            let (tau0, h) = lanes_of(runs);
+            let mut batch = Batch::new(lanes, tau0, h);
+            drive(
+                runs,
+                |y: &mut [[f64; 4]; 12]| batch.step(y),
+                ReducedState::rigid,
+                ReducedState::from_rigid,
+            )
+        }
+    }
+}
+
+/// Each lane's start τ and step; lanes beyond the runs repeat the last run (and are ignored).
+fn lanes_of<O>(runs: &[(&Simulation, Start, O)]) -> ([f64; 4], [f64; 4]) {
+    let at = |r: usize| &runs[r.min(runs.len() - 1)];
+    (
+        std::array::from_fn(|r| at(r).1.tau),
+        std::array::from_fn(|r| at(r).0.options().dt_tau),
+    )
+}
+
+fn drive<const N: usize, O: Observer>(
+    runs: &mut [(&Simulation, Start, O)],
+    mut step: impl FnMut(&mut [[f64; 4]; N]),
+    narrow: impl Fn(&ReducedState) -> [f64; N],
+    widen: impl Fn(&[f64; N]) -> ReducedState,
+) -> Vec<Result<RunReport, SimulationError>> {
+    let n_runs = runs.len();
+    let starts: Vec<[f64; N]> = runs.iter().map(|r| narrow(&r.1.state)).collect();
+    let mut y: [[f64; 4]; N] =
+        std::array::from_fn(|i| std::array::from_fn(|r| starts[r.min(n_runs - 1)][i]));
+    let steps = runs[0].0.steps();
+    let every = runs[0].0.options().every as u64;
+    let stats = |n: u64| SolverStats {
+        steps: n,
+        rejected: 0,
+        rhs_evals: 4 * n,
+        events: 0,
+    };
+    let report = |outcome, lane: &Lane| RunReport {
+        outcome,
+        outputs: lane.outputs,
+        stats: stats(lane.steps),
+        end: lane.last,
+    };
+    let mut lanes: Vec<Lane> = runs
+        .iter_mut()
+        .map(|(sim, start, observer)| {
+            let first = Output {
+                tau: start.tau,
+                state: widen(&narrow(&start.state)),
+                step: 0,
+                model: sim.model(),
+            };
+            let mut lane = Lane {
+                outputs: 1,
+                steps: 0,
+                last: Start {
+                    tau: start.tau,
+                    state: first.state,
+                },
+                done: None,
+            };
+            if observer.observe(&first).is_break() {
+                lane.done = Some(Ok(report(Outcome::StoppedByObserver, &lane)));
+            }
+            lane
+        })
+        .collect();
+    let mut k = every;
+    while k <= steps && lanes.iter().any(|l| l.done.is_none()) {
+        for _ in 0..every {
+            step(&mut y);
+            for (r, lane) in lanes.iter_mut().enumerate() {
+                if lane.done.is_some() {
+                    continue;
+                }
+                lane.steps += 1;
+                let (sim, start, _) = &runs[r];
+                let state: [f64; N] = std::array::from_fn(|i| y[i][r]);
+                let tau = start.tau + lane.steps as f64 * sim.options().dt_tau;
+                if let Err(stop) = check_finite(tau, &state) {
+                    lane.done = Some(Err(SimulationError::Stopped {
+                        t_s: tau / sim.model().physical.omega_n_rad_s(),
+                        stop,
+                        stats: stats(lane.steps),
+                    }));
+                }
+            }
+        }
+        for (r, lane) in lanes.iter_mut().enumerate() {
+            if lane.done.is_some() {
+                continue;
+            }
+            let (sim, start, observer) = &mut runs[r];
+            let state: [f64; N] = std::array::from_fn(|i| y[i][r]);
+            let out = Output {
+                tau: start.tau + k as f64 * sim.options().dt_tau,
+                state: widen(&state),
+                step: k,
+                model: sim.model(),
+            };
+            lane.outputs += 1;
+            lane.last = Start {
+                tau: out.tau,
+                state: out.state,
+            };
+            if let ControlFlow::Break(()) = observer.observe(&out) {
+                lane.done = Some(Ok(report(Outcome::StoppedByObserver, lane)));
+            }
+        }
+        k += every;
+    }
+    lanes
+        .into_iter()
+        .map(|lane| match lane.done {
+            Some(done) => done,
+            None => Ok(report(Outcome::Completed, &lane)),
+        })
+        .collect()
+}
