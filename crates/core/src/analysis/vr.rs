@@ -23,8 +23,8 @@ use rayon::prelude::*;
 
 use crate::design::{Design, DesignParams, Joint};
 use crate::engine::{
-    BATCH_LANES, Horizon, IntegratorKind, Observer, Output, RunReport, SimOptions, Simulation,
-    SimulationError, Start, run_batch, step_limit,
+    BATCH_LANES, Horizon, Observer, Output, RunReport, SimOptions, Simulation, SimulationError,
+    Start, StepLimit, rk4_stability_limit, run_batch, step_limit_given,
 };
 use crate::error::{ErrorKind, Kinded, OptionField};
 use crate::model::{Dof, InitialCondition, LumpedMasses, MassError, MassResolver, Model};
@@ -367,6 +367,9 @@ pub struct VrSetup {
     omega_n_rad_s: f64,
     /// f_L = F_L / (k_m1 b).
     f_low: f64,
+    /// RK4's stability limit of the design's linear system, which no cell's interference
+    /// changes: computed once ([`step_limit_given`]).
+    stability: Option<StepLimit>,
 }
 
 impl VrSetup {
@@ -383,7 +386,9 @@ impl VrSetup {
         let masses = Some(model.physical.masses);
         let p = &model.physical;
         let f_low = options.f_low_n / (p.mesh_stiffness_n_per_m[0] * p.length_scale_m());
+        let stability = rk4_stability_limit(&model);
         Ok(Self {
+            stability,
             omega_n_rad_s: p.omega_n_rad_s(),
             params: params.clone(),
             masses,
@@ -460,9 +465,10 @@ impl VrSetup {
         f_high_n: f64,
         start_offset: f64,
     ) -> Result<QPoint, VrError> {
-        let mut plan = self.plan(omega_h_rad_s, omega_l_rad_s, f_high_n, start_offset)?;
-        let report = plan.sim.run_from(plan.start, &mut plan.watch);
-        plan.finish(report)
+        let plan = self.plan(omega_h_rad_s, omega_l_rad_s, f_high_n, start_offset)?;
+        let mut watch = plan.watch();
+        let report = plan.sim.run_from(plan.start, &mut watch);
+        plan.finish(report, &watch)
     }
 
     /// The simulation of one run, its start and what watches it, not yet run.
@@ -509,14 +515,15 @@ impl VrSetup {
         let min_transient_tau = o.min_transient_s * wn;
         let model = self.model(omega_h_rad_s, omega_l_rad_s, f_high_n);
         // The largest step the simulation admits, capped by the options, that divides T.
-        let admitted = step_limit(&model, IntegratorKind::Rk4).map_or(f64::INFINITY, |l| l.dt_tau);
+        let limit = step_limit_given(&model, self.stability.clone());
+        let admitted = limit.as_ref().map_or(f64::INFINITY, |l| l.dt_tau);
         let n = (period_tau / o.max_dt_tau.min(admitted)).ceil().max(1.0) as usize;
         let dt_tau = period_tau / n as f64;
         let k = o
             .transient_periods
             .max((min_transient_tau / period_tau).ceil() as usize);
         let steps = (k + o.periods) * n;
-        let sim = Simulation::new(
+        let sim = Simulation::with_step_limit(
             model,
             SimOptions {
                 joint: Some(o.joint),
@@ -526,6 +533,7 @@ impl VrSetup {
                 every: 1,
                 ..SimOptions::default()
             },
+            limit,
         )
         .map_err(fail)?;
         let mut start = sim.initial();
@@ -533,11 +541,9 @@ impl VrSetup {
         Ok(QRun {
             sim,
             start,
-            watch: Watch {
-                first: (k * n) as u64,
-                dof: o.output,
-                proj: Projector::new(n, o.periods),
-            },
+            first: (k * n) as u64,
+            dof: o.output,
+            periods: o.periods,
             point: QPoint {
                 omega_h_rad_s,
                 omega_l_rad_s,
@@ -573,18 +579,35 @@ impl Observer for Watch {
     }
 }
 
-/// One Q run set up: its simulation, start and observer, and the point it will measure.
+/// One Q run set up: its simulation, start and what it measures, and the point it will
+/// measure. Its observer (whose projection tables grow with the steps per period) is made only
+/// when it runs, so that many runs set up at once stay small.
 struct QRun {
     sim: Simulation,
     start: Start,
-    watch: Watch,
+    first: u64,
+    dof: Dof,
+    periods: usize,
     point: QPoint,
     f_low: f64,
 }
 
 impl QRun {
-    /// The measured point, from the run's report.
-    fn finish(self, report: Result<RunReport, SimulationError>) -> Result<QPoint, VrError> {
+    /// The run's observer.
+    fn watch(&self) -> Watch {
+        Watch {
+            first: self.first,
+            dof: self.dof,
+            proj: Projector::new(self.point.steps_per_period, self.periods),
+        }
+    }
+
+    /// The measured point, from the run's report and observer.
+    fn finish(
+        self,
+        report: Result<RunReport, SimulationError>,
+        watch: &Watch,
+    ) -> Result<QPoint, VrError> {
         let p = self.point;
         report.map_err(|source| VrError::Simulation {
             omega_h_rad_s: p.omega_h_rad_s,
@@ -592,7 +615,7 @@ impl QRun {
             f_high_n: p.f_high_n,
             source,
         })?;
-        let (b_s, b_c) = self.watch.proj.coefficients();
+        let (b_s, b_c) = watch.proj.coefficients();
         Ok(QPoint {
             q: crate::math::hypot(b_s, b_c) / self.f_low,
             b_s,
@@ -602,9 +625,9 @@ impl QRun {
     }
 }
 
-/// Runs set up at a time by [`compute_cases`]: enough for every thread's batches, few enough
-/// that their simulations stay small beside the machine's memory.
-const PLAN_CHUNK_RUNS: usize = 4096;
+/// Runs set up at a time by [`compute_cases`], per thread: enough batches for every thread,
+/// few enough that their simulations (about 5.6 kB each) stay small.
+const PLAN_CHUNK_RUNS_PER_THREAD: usize = 64;
 
 /// Runs `plans` (any number) in batches of up to [`BATCH_LANES`] runs of the same step count,
 /// in parallel, and returns their points in the plans' order. Each run's point is bit for bit
@@ -636,20 +659,17 @@ fn run_plans(plans: Vec<QRun>, done: impl Fn(usize) + Sync) -> Vec<Result<QPoint
         .into_par_iter()
         .flat_map_iter(|batch| {
             let (index, plans): (Vec<usize>, Vec<QRun>) = batch.into_iter().unzip();
-            let mut runs: Vec<(&Simulation, Start, Watch)> = plans
-                .iter()
-                .map(|p| (&p.sim, p.start, p.watch.clone()))
-                .collect();
+            let mut runs: Vec<(&Simulation, Start, Watch)> =
+                plans.iter().map(|p| (&p.sim, p.start, p.watch())).collect();
             let reports = run_batch(&mut runs);
             let watches: Vec<Watch> = runs.into_iter().map(|r| r.2).collect();
             let out: Vec<(usize, Result<QPoint, VrError>)> = index
                 .into_iter()
                 .zip(plans)
                 .zip(watches.into_iter().zip(reports))
-                .map(|((i, mut plan), (watch, report))| {
-                    plan.watch = watch;
+                .map(|((i, plan), (watch, report))| {
                     done(i);
-                    (i, plan.finish(report))
+                    (i, plan.finish(report, &watch))
                 })
                 .collect();
             out
@@ -757,7 +777,8 @@ fn compute_cases(
     // Set up and run in chunks, so that a big map holds a chunk's simulations at a time.
     let total = cases.len() * runs;
     let mut points = Vec::with_capacity(total);
-    for chunk in (0..total).collect::<Vec<_>>().chunks(PLAN_CHUNK_RUNS) {
+    let chunk_runs = PLAN_CHUNK_RUNS_PER_THREAD * rayon::current_num_threads().max(1);
+    for chunk in (0..total).collect::<Vec<_>>().chunks(chunk_runs) {
         let plans = chunk
             .par_iter()
             .map(|&i| {
@@ -870,5 +891,44 @@ impl QCurve {
             omega_l_rad_s,
             cases: compute_cases(res, &list, progress)?,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::{IntegratorKind, step_limit};
+    use crate::model::FileMasses;
+
+    /// The stability limit computed once per design is the one each cell's model has: the
+    /// step limits of a cell with and without the shortcut are equal, on both joints.
+    #[test]
+    fn the_shared_stability_limit_is_each_cells_own() {
+        for name in ["ordinary", "lightweight", "ordinary-geometric"] {
+            for joint in [Joint::Flexible, Joint::Rigid] {
+                let d = Design::builtin(name).expect("built-in");
+                let res = VrSetup::new(
+                    &d,
+                    &FileMasses,
+                    QOptions {
+                        joint,
+                        ..QOptions::default()
+                    },
+                )
+                .expect("valid");
+                for (wh, wl, fh) in [
+                    (0.0, 300.0, 0.0),
+                    (26_000.0, 2600.0, 1000.0),
+                    (1.5e5, 900.0, 5e4),
+                ] {
+                    let model = res.model(wh, wl, fh);
+                    assert_eq!(
+                        step_limit_given(&model, res.stability.clone()),
+                        step_limit(&model, IntegratorKind::Rk4),
+                        "{name} {joint} {wh} {wl} {fh}"
+                    );
+                }
+            }
+        }
     }
 }

@@ -10,7 +10,7 @@ use super::{
 };
 use crate::design::Joint;
 use crate::model::{Batch, ReducedState};
-use crate::solver::{SolverStats, check_finite};
+use crate::solver::{DIVERGENCE_LIMIT, SolverStats, check_finite};
 
 /// How many runs one batched step holds.
 pub const BATCH_LANES: usize = 4;
@@ -28,6 +28,16 @@ pub fn batchable(sims: &[&Simulation]) -> bool {
                 && s.steps() == first.steps()
                 && s.options().every == first.options().every
         })
+}
+
+/// Whether every lane's state is bounded (as [`check_finite`] finds it).
+#[inline]
+fn bounded<const N: usize>(y: &[[f64; 4]; N]) -> bool {
+    y.iter().fold(true, |ok, q| {
+        ok & q
+            .iter()
+            .fold(true, |ok, v| ok & (v.abs() < DIVERGENCE_LIMIT))
+    })
 }
 
 /// One lane's progress.
@@ -138,24 +148,33 @@ fn drive<const N: usize, O: Observer>(
             lane
         })
         .collect();
+    // Steps taken by every lane still running; a lane's own count is set when it ends.
+    let mut taken: u64 = 0;
+    let mut running = lanes.iter().filter(|l| l.done.is_none()).count();
     let mut k = every;
-    while k <= steps && lanes.iter().any(|l| l.done.is_none()) {
+    while k <= steps && running > 0 {
         for _ in 0..every {
             step(&mut y);
-            for (r, lane) in lanes.iter_mut().enumerate() {
-                if lane.done.is_some() {
-                    continue;
-                }
-                lane.steps += 1;
-                let (sim, start, _) = &runs[r];
-                let state: [f64; N] = std::array::from_fn(|i| y[i][r]);
-                let tau = start.tau + lane.steps as f64 * sim.options().dt_tau;
-                if let Err(stop) = check_finite(tau, &state) {
-                    lane.done = Some(Err(SimulationError::Stopped {
-                        t_s: tau / sim.model().physical.omega_n_rad_s(),
-                        stop,
-                        stats: stats(lane.steps),
-                    }));
+            taken += 1;
+            // Every lane bounded, checked lane-major in a few packed compares; the lane that
+            // is not is found (and reported as its run alone would be) out of that path.
+            if !bounded(&y) {
+                for (r, lane) in lanes.iter_mut().enumerate() {
+                    if lane.done.is_some() {
+                        continue;
+                    }
+                    let (sim, start, _) = &runs[r];
+                    let state: [f64; N] = std::array::from_fn(|i| y[i][r]);
+                    let tau = start.tau + taken as f64 * sim.options().dt_tau;
+                    if let Err(stop) = check_finite(tau, &state) {
+                        lane.steps = taken;
+                        lane.done = Some(Err(SimulationError::Stopped {
+                            t_s: tau / sim.model().physical.omega_n_rad_s(),
+                            stop,
+                            stats: stats(taken),
+                        }));
+                        running -= 1;
+                    }
                 }
             }
         }
@@ -172,21 +191,125 @@ fn drive<const N: usize, O: Observer>(
                 model: sim.model(),
             };
             lane.outputs += 1;
-            lane.last = Start {
-                tau: out.tau,
-                state: out.state,
-            };
             if let ControlFlow::Break(()) = observer.observe(&out) {
+                lane.steps = taken;
+                lane.last = Start {
+                    tau: out.tau,
+                    state: out.state,
+                };
                 lane.done = Some(Ok(report(Outcome::StoppedByObserver, lane)));
+                running -= 1;
             }
         }
         k += every;
     }
+    // The lanes that ran to the end: their last output is the state now.
+    let k_last = k - every;
     lanes
         .into_iter()
-        .map(|lane| match lane.done {
+        .enumerate()
+        .map(|(r, mut lane)| match lane.done {
             Some(done) => done,
-            None => Ok(report(Outcome::Completed, &lane)),
+            None => {
+                let (sim, start, _) = &runs[r];
+                lane.steps = taken;
+                if k_last > 0 {
+                    let state: [f64; N] = std::array::from_fn(|i| y[i][r]);
+                    lane.last = Start {
+                        tau: start.tau + k_last as f64 * sim.options().dt_tau,
+                        state: widen(&state),
+                    };
+                }
+                Ok(report(Outcome::Completed, &lane))
+            }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::Design;
+    use crate::engine::{Horizon, SimOptions};
+    use crate::model::{InitialCondition, Model};
+
+    /// A recorder of every output's step and state bits, stopping after `stop_after` outputs.
+    struct Record {
+        seen: Vec<(u64, u64, [u64; 14])>,
+        stop_after: usize,
+    }
+
+    impl Observer for Record {
+        fn observe(&mut self, o: &Output<'_>) -> ControlFlow<()> {
+            self.seen
+                .push((o.step, o.tau.to_bits(), o.state.0.map(f64::to_bits)));
+            if self.seen.len() >= self.stop_after {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        }
+    }
+
+    /// Three runs (a lane left over), outputs every third step, one stopped by its observer:
+    /// each run's outputs and report are those of `run_from` alone, on both joints.
+    #[test]
+    fn batched_runs_report_what_each_run_alone_does() {
+        for joint in [Joint::Flexible, Joint::Rigid] {
+            let sims: Vec<Simulation> = ["ordinary", "lightweight", "composite-gears"]
+                .iter()
+                .enumerate()
+                .map(|(i, name)| {
+                    let d = Design::builtin(name).expect("built-in");
+                    let model = Model::new(d.params(), joint, None);
+                    Simulation::new(
+                        model,
+                        SimOptions {
+                            joint: Some(joint),
+                            horizon: Horizon::Steps(3000),
+                            dt_tau: 0.01 - 0.001 * i as f64,
+                            init: InitialCondition::Static,
+                            every: 3,
+                            ..SimOptions::default()
+                        },
+                    )
+                    .expect("valid")
+                })
+                .collect();
+            let refs: Vec<&Simulation> = sims.iter().collect();
+            assert!(batchable(&refs));
+            let stops = [usize::MAX, 250, usize::MAX];
+            let mut runs: Vec<(&Simulation, Start, Record)> = sims
+                .iter()
+                .zip(stops)
+                .map(|(s, stop_after)| {
+                    let mut start = s.initial();
+                    start.tau = 0.25;
+                    (
+                        s,
+                        start,
+                        Record {
+                            seen: Vec::new(),
+                            stop_after,
+                        },
+                    )
+                })
+                .collect();
+            let reports = run_batch(&mut runs);
+            for ((sim, start, record), report) in runs.iter().zip(&reports) {
+                let mut alone = Record {
+                    seen: Vec::new(),
+                    stop_after: record.stop_after,
+                };
+                let expected = sim.run_from(*start, &mut alone);
+                assert_eq!(report, &expected, "{joint}");
+                assert_eq!(record.seen, alone.seen, "{joint}");
+            }
+            assert_eq!(
+                reports[1].as_ref().map(|r| r.outcome),
+                Ok(Outcome::StoppedByObserver)
+            );
+            assert_eq!(reports[0].as_ref().map(|r| r.outputs), Ok(1001));
+        }
+    }
 }

@@ -171,6 +171,18 @@ impl Simulation {
     /// Checks the options against the model: ranges, and a step that resolves the fastest
     /// excitation and keeps RK4 stable ([`super::step_limit`]).
     pub fn new(model: Model, opts: SimOptions) -> Result<Self, SimulationError> {
+        let limit = super::step_limit(&model, opts.integrator);
+        Self::with_step_limit(model, opts, limit)
+    }
+
+    /// [`Simulation::new`] with the model's step limit given: `step_limit(&model,
+    /// opts.integrator)`, computed once for many models that share it
+    /// ([`super::step_limit_given`]).
+    pub fn with_step_limit(
+        model: Model,
+        opts: SimOptions,
+        limit: Option<super::StepLimit>,
+    ) -> Result<Self, SimulationError> {
         if !(opts.dt_tau.is_finite() && opts.dt_tau > 0.0) {
             return Err(bad(
                 OptionField::DtTau,
@@ -214,7 +226,7 @@ impl Simulation {
                 n
             }
         };
-        if let Some(limit) = super::step_limit(&model, opts.integrator)
+        if let Some(limit) = limit
             && opts.dt_tau > limit.dt_tau
         {
             return Err(SimulationError::StepTooLarge {

@@ -34,6 +34,17 @@ pub struct StepLimit {
 ///   [`RK4_STABILITY_MARGIN`]: heavily damped modes (real λ) count, not only the undamped
 ///   natural frequencies.
 pub fn step_limit(model: &Model, integrator: IntegratorKind) -> Option<StepLimit> {
+    let stability = match integrator {
+        IntegratorKind::Rk4 => rk4_stability_limit(model),
+        IntegratorKind::Dopri5 => None,
+    };
+    step_limit_given(model, stability)
+}
+
+/// [`step_limit`] of RK4 with its stability part given ([`rk4_stability_limit`]), for many
+/// models of one linear system (a map's cells differ only in the interference, which the
+/// linearisation does not see): the eigenvalue scan, most of a short run's cost, is done once.
+pub fn step_limit_given(model: &Model, stability: Option<StepLimit>) -> Option<StepLimit> {
     let d = &model.dimless;
     // The meshes follow a run-up's speed: their fastest is at its top speed.
     let mut fastest = d.omega_mesh[0].max(d.omega_mesh[1]) * model.excitation().max_speed_ratio();
@@ -57,11 +68,7 @@ pub fn step_limit(model: &Model, integrator: IntegratorKind) -> Option<StepLimit
             ),
         });
     }
-    if integrator == IntegratorKind::Rk4
-        && let Some(limit) = rk4_limit(model)
-    {
-        limits.push(limit);
-    }
+    limits.extend(stability);
     limits
         .into_iter()
         .min_by(|a, b| a.dt_tau.total_cmp(&b.dt_tau))
@@ -72,7 +79,7 @@ pub fn step_limit(model: &Model, integrator: IntegratorKind) -> Option<StepLimit
 /// about √ε of the largest, either side of zero: eigenvalues below 1e-6 of the largest are
 /// left out (a small eigenvalue never limits the step; the slowest mode, the box on the ground,
 /// is 1e-2 of the fastest).
-fn rk4_limit(model: &Model) -> Option<StepLimit> {
+pub fn rk4_stability_limit(model: &Model) -> Option<StepLimit> {
     let wn = model.physical.omega_n_rad_s();
     let lambdas: Vec<_> = LinearSystem::at_peak_stiffness(&model.physical)
         .damped_eigenvalues()
