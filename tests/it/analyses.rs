@@ -707,3 +707,37 @@ fn the_analytic_box_overlay_with_the_whole_mass_matches_the_rigid_joint() {
         );
     }
 }
+
+/// A study runs its cases of equal step count four at a time in the batched step: every case's
+/// summary, start-up swing and sampled states are bit for bit those of the case run alone
+/// (`run_case`, the one-run loop), for six values of one key (two batches, the second not
+/// full) under both joints (different state sizes, never in one batch).
+#[test]
+fn a_batched_study_equals_each_case_run_alone() {
+    use geardyn::analysis::study::{case_simulation, run_case};
+    let design = Design::builtin("ordinary").expect("built-in");
+    let variation = Variation {
+        key: "ground.damping_n_s_per_m".into(),
+        values: vec![7071.0, 5000.0, 3535.0, 1768.0, 884.0, 442.0],
+    };
+    let cases = study_cases(
+        std::slice::from_ref(&design),
+        &[Joint::Flexible, Joint::Rigid],
+        Some(&variation),
+    )
+    .expect("cases");
+    let opts = SimOptions {
+        horizon: geardyn::engine::Horizon::Seconds(0.004),
+        ..SimOptions::default()
+    };
+    let stop = AtomicBool::new(false);
+    let batched = run_study(&cases, opts, &FileMasses, &stop).expect("the study runs");
+    assert_eq!(batched.len(), 12);
+    for (case, r) in cases.iter().zip(&batched) {
+        let sim = case_simulation(case, opts, &FileMasses).expect("a simulation");
+        let alone = run_case(case, &sim, &stop).expect("runs");
+        assert!(r.run() == alone, "{}", case.label());
+    }
+    // The cases differ, so equality is not a coincidence of identical runs.
+    assert!(batched[0].summary != batched[5].summary);
+}

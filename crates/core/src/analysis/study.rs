@@ -16,8 +16,8 @@ use std::ops::ControlFlow;
 
 use crate::design::{Design, DesignError, Joint};
 use crate::engine::{
-    Observer, Output, RunError, RunningSummary, SimOptions, Simulation, StateSampler, StopFlag,
-    Summary,
+    Observer, Output, RunError, RunningSummary, SimOptions, Simulation, Start, StateSampler,
+    StopFlag, Summary, batch_groups, run_batch,
 };
 use crate::error::{ErrorKind, Kinded, OptionField};
 use crate::model::{MassError, MassResolver, Model, ReducedState, Response};
@@ -439,13 +439,15 @@ pub fn case_simulation(
     .map_err(|e| RunError::of(&case.design.origin)(e).into())
 }
 
-/// Runs one case's simulation: its amplitudes, start-up swing and sampled states.
-pub fn run_case(
-    case: &StudyCase,
+/// What watches a case's run: the summary, the start-up swing, the sampled states and the
+/// stop flag.
+type CaseObservers<'s> = (RunningSummary, SwingUntil, StateSampler, StopFlag<'s>);
+
+fn observers_of<'s>(
     sim: &Simulation,
-    stop: &std::sync::atomic::AtomicBool,
-) -> Result<CaseRun, StudyError> {
-    let mut observers = (
+    stop: &'s std::sync::atomic::AtomicBool,
+) -> CaseObservers<'s> {
+    (
         RunningSummary::of(sim),
         SwingUntil {
             until_s: 0.5 * sim.duration_s(),
@@ -454,32 +456,73 @@ pub fn run_case(
         },
         StateSampler::new(sim.series_stride(), sim.output_count()),
         StopFlag(stop),
-    );
-    sim.run(&mut observers)
-        .map_err(RunError::of(&case.design.origin))?;
+    )
+}
+
+fn case_run(observers: CaseObservers<'_>) -> CaseRun {
     let (summary, swing, sampler, _) = observers;
-    Ok(CaseRun {
+    CaseRun {
         summary: summary.finish(),
         startup_peak_to_peak_m: std::array::from_fn(|i| (swing.hi[i] - swing.lo[i]).max(0.0)),
         sample_states: sampler.states,
-    })
+    }
+}
+
+/// Runs one case's simulation: its amplitudes, start-up swing and sampled states.
+pub fn run_case(
+    case: &StudyCase,
+    sim: &Simulation,
+    stop: &std::sync::atomic::AtomicBool,
+) -> Result<CaseRun, StudyError> {
+    let mut observers = observers_of(sim, stop);
+    sim.run(&mut observers)
+        .map_err(RunError::of(&case.design.origin))?;
+    Ok(case_run(observers))
 }
 
 /// Simulates every case with `options` (the joint is the case's), the masses of each variant
-/// from `masses`, in parallel. Each case is an independent deterministic run, so the results
-/// do not depend on the number of threads.
+/// from `masses`, in parallel, cases of equal step count four at a time in the lanes of the
+/// batched step ([`run_batch`]). Each case is an independent deterministic run whose numbers
+/// are those it gives alone, so the results depend neither on the number of threads nor on
+/// which cases share a batch.
 pub fn run_study(
     cases: &[StudyCase],
     options: SimOptions,
     masses: &dyn MassResolver,
     stop: &std::sync::atomic::AtomicBool,
 ) -> Result<Vec<StudyResult>, StudyError> {
-    cases
+    let sims = cases
         .par_iter()
-        .map(|case| {
-            let sim = case_simulation(case, options, masses)?;
-            let run = run_case(case, &sim, stop)?;
-            Ok(StudyResult::new(case.clone(), sim, run))
+        .map(|case| case_simulation(case, options, masses))
+        .collect::<Result<Vec<_>, _>>()?;
+    let refs: Vec<&Simulation> = sims.iter().collect();
+    let groups = batch_groups(&refs);
+    let mut runs: Vec<(usize, Result<CaseRun, StudyError>)> = groups
+        .par_iter()
+        .flat_map_iter(|group| {
+            let mut batch: Vec<(&Simulation, Start, CaseObservers<'_>)> = group
+                .iter()
+                .map(|&i| (&sims[i], sims[i].initial(), observers_of(&sims[i], stop)))
+                .collect();
+            let reports = run_batch(&mut batch);
+            let out: Vec<(usize, Result<CaseRun, StudyError>)> = group
+                .iter()
+                .zip(batch.into_iter().zip(reports))
+                .map(|(&i, ((_, _, observers), report))| {
+                    let run = report
+                        .map_err(|e| RunError::of(&cases[i].design.origin)(e).into())
+                        .map(|_| case_run(observers));
+                    (i, run)
+                })
+                .collect();
+            out
         })
+        .collect();
+    runs.sort_by_key(|(i, _)| *i);
+    cases
+        .iter()
+        .zip(sims)
+        .zip(runs)
+        .map(|((case, sim), (_, run))| Ok(StudyResult::new(case.clone(), sim, run?)))
         .collect()
 }

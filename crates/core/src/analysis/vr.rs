@@ -23,8 +23,8 @@ use rayon::prelude::*;
 
 use crate::design::{Design, DesignParams, Joint};
 use crate::engine::{
-    BATCH_LANES, Horizon, Observer, Output, RunReport, SimOptions, Simulation, SimulationError,
-    Start, StepLimit, rk4_stability_limit, run_batch, step_limit_given,
+    Horizon, Observer, Output, RunReport, SimOptions, Simulation, SimulationError, Start,
+    StepLimit, batch_groups, rk4_stability_limit, run_batch, step_limit_given,
 };
 use crate::error::{ErrorKind, Kinded, OptionField};
 use crate::model::{Dof, InitialCondition, LumpedMasses, MassError, MassResolver, Model};
@@ -629,23 +629,13 @@ impl QRun {
 /// few enough that their simulations (about 5.6 kB each) stay small.
 const PLAN_CHUNK_RUNS_PER_THREAD: usize = 64;
 
-/// Runs `plans` (any number) in batches of up to [`BATCH_LANES`] runs of the same step count,
+/// Runs `plans` (any number) in batches of up to four runs of the same step count
+/// ([`batch_groups`]),
 /// in parallel, and returns their points in the plans' order. Each run's point is bit for bit
 /// what it gives alone ([`run_batch`]), so how runs are grouped changes only the speed.
 fn run_plans(plans: Vec<QRun>, done: impl Fn(usize) + Sync) -> Vec<Result<QPoint, VrError>> {
-    // Groups of equal step counts (batchable), in the plans' order within each group.
-    let mut groups: Vec<Vec<usize>> = Vec::new();
-    let mut open: std::collections::BTreeMap<u64, usize> = std::collections::BTreeMap::new();
-    for (i, p) in plans.iter().enumerate() {
-        let key = p.sim.steps();
-        match open.get(&key) {
-            Some(&g) if groups[g].len() < BATCH_LANES => groups[g].push(i),
-            _ => {
-                open.insert(key, groups.len());
-                groups.push(vec![i]);
-            }
-        }
-    }
+    let sims: Vec<&Simulation> = plans.iter().map(|p| &p.sim).collect();
+    let groups = batch_groups(&sims);
     let mut slots: Vec<Option<QRun>> = plans.into_iter().map(Some).collect();
     let batches: Vec<Vec<(usize, QRun)>> = groups
         .iter()

@@ -40,6 +40,34 @@ fn bounded<const N: usize>(y: &[[f64; 4]; N]) -> bool {
     })
 }
 
+/// `sims` dealt into groups of up to [`BATCH_LANES`] that [`batchable`] accepts together (the
+/// same joint, integrator, step count and output interval), each group in the order of
+/// `sims`: the indices to hand to [`run_batch`] together.
+pub fn batch_groups(sims: &[&Simulation]) -> Vec<Vec<usize>> {
+    let key = |s: &Simulation| {
+        (
+            s.joint() == Joint::Rigid,
+            s.options().integrator == IntegratorKind::Dopri5,
+            s.steps(),
+            s.options().every,
+        )
+    };
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    let mut open: std::collections::BTreeMap<(bool, bool, u64, usize), usize> =
+        std::collections::BTreeMap::new();
+    for (i, s) in sims.iter().enumerate() {
+        let k = key(s);
+        match open.get(&k) {
+            Some(&g) if groups[g].len() < BATCH_LANES => groups[g].push(i),
+            _ => {
+                open.insert(k, groups.len());
+                groups.push(vec![i]);
+            }
+        }
+    }
+    groups
+}
+
 /// One lane's progress.
 struct Lane {
     outputs: usize,

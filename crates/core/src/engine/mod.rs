@@ -18,7 +18,7 @@ mod step_limit;
 mod summary;
 mod warnings;
 
-pub use batch::{BATCH_LANES, batchable, run_batch};
+pub use batch::{BATCH_LANES, batch_groups, batchable, run_batch};
 pub use envelope::{Envelope, MAX_BUCKETS, SignalFn, SignalPoints};
 pub use observers::{
     CollectError, Collected, ContactChanges, CsvRows, Sampler, StateSampler, StopFlag, collect,

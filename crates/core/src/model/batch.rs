@@ -46,7 +46,7 @@ impl<const N: usize, J: JointStep<N>> FusedStep4<N> for Lanes<J> {
 }
 
 /// Four runs of reduced models with joint `J` (`N` states), stepped together by RK4: run `i`
-/// of `systems[i]` from τ0[i] with step h[i]. Each run's states are bit for bit those of
+/// of `systems[i]` from `tau0[i]` with step `h[i]`. Each run's states are bit for bit those of
 /// [`crate::solver::Rk4`] over that system alone.
 #[derive(Debug, Clone)]
 pub struct Batch<J> {
