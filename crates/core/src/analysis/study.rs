@@ -496,7 +496,7 @@ pub fn run_study(
         .map(|case| case_simulation(case, options, masses))
         .collect::<Result<Vec<_>, _>>()?;
     let refs: Vec<&Simulation> = sims.iter().collect();
-    let groups = batch_groups(&refs);
+    let groups = batch_groups(&refs, rayon::current_num_threads());
     let mut runs: Vec<(usize, Result<CaseRun, StudyError>)> = groups
         .par_iter()
         .flat_map_iter(|group| {

@@ -635,7 +635,7 @@ const PLAN_CHUNK_RUNS_PER_THREAD: usize = 64;
 /// what it gives alone ([`run_batch`]), so how runs are grouped changes only the speed.
 fn run_plans(plans: Vec<QRun>, done: impl Fn(usize) + Sync) -> Vec<Result<QPoint, VrError>> {
     let sims: Vec<&Simulation> = plans.iter().map(|p| &p.sim).collect();
-    let groups = batch_groups(&sims);
+    let groups = batch_groups(&sims, rayon::current_num_threads());
     let mut slots: Vec<Option<QRun>> = plans.into_iter().map(Some).collect();
     let batches: Vec<Vec<(usize, QRun)>> = groups
         .iter()

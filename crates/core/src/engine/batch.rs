@@ -32,33 +32,29 @@ pub fn batchable(sims: &[&Simulation]) -> bool {
 
 /// Whether every lane's state is bounded (as [`check_finite`] finds it).
 #[inline]
-fn bounded<const N: usize>(y: &[[f64; 4]; N]) -> bool {
-    y.iter().fold(true, |ok, q| {
-        ok & q
-            .iter()
-            .fold(true, |ok, v| ok & (v.abs() < DIVERGENCE_LIMIT))
+fn bounded<const N: usize>(y: &[[f64; 4]; N]) -> [bool; 4] {
+    y.iter().fold([true; 4], |ok, q| {
+        std::array::from_fn(|r| ok[r] & (q[r].abs() < DIVERGENCE_LIMIT))
     })
 }
 
-/// `sims` dealt into groups of up to [`BATCH_LANES`] that [`batchable`] accepts together (the
-/// same joint, integrator, step count and output interval), each group in the order of
-/// `sims`: the indices to hand to [`run_batch`] together.
-pub fn batch_groups(sims: &[&Simulation]) -> Vec<Vec<usize>> {
-    let key = |s: &Simulation| {
-        (
-            s.joint() == Joint::Rigid,
-            s.options().integrator == IntegratorKind::Dopri5,
-            s.steps(),
-            s.options().every,
-        )
-    };
+/// `sims` dealt into groups for [`run_batch`], each in the order of `sims`: runs that
+/// [`batchable`] accepts together (the same joint, step count and output interval, RK4) up to
+/// [`BATCH_LANES`] a group, but fewer when there are not enough runs for `threads` groups (so
+/// that every thread has work), and every other run alone.
+pub fn batch_groups(sims: &[&Simulation], threads: usize) -> Vec<Vec<usize>> {
+    let lanes = (sims.len() / threads.max(1)).clamp(1, BATCH_LANES);
     let mut groups: Vec<Vec<usize>> = Vec::new();
-    let mut open: std::collections::BTreeMap<(bool, bool, u64, usize), usize> =
+    let mut open: std::collections::BTreeMap<(bool, u64, usize), usize> =
         std::collections::BTreeMap::new();
     for (i, s) in sims.iter().enumerate() {
-        let k = key(s);
+        if s.options().integrator != IntegratorKind::Rk4 {
+            groups.push(vec![i]);
+            continue;
+        }
+        let k = (s.joint() == Joint::Rigid, s.steps(), s.options().every);
         match open.get(&k) {
-            Some(&g) if groups[g].len() < BATCH_LANES => groups[g].push(i),
+            Some(&g) if groups[g].len() < lanes => groups[g].push(i),
             _ => {
                 open.insert(k, groups.len());
                 groups.push(vec![i]);
@@ -184,11 +180,13 @@ fn drive<const N: usize, O: Observer>(
         for _ in 0..every {
             step(&mut y);
             taken += 1;
-            // Every lane bounded, checked lane-major in a few packed compares; the lane that
-            // is not is found (and reported as its run alone would be) out of that path.
-            if !bounded(&y) {
+            // Every lane's bound, checked lane-major in a few packed compares; a running lane
+            // that is not bounded is reported as its run alone would be (a lane that has ended
+            // may go on to anything: it is not looked at).
+            let ok = bounded(&y);
+            if lanes.iter().zip(ok).any(|(l, ok)| !ok && l.done.is_none()) {
                 for (r, lane) in lanes.iter_mut().enumerate() {
-                    if lane.done.is_some() {
+                    if lane.done.is_some() || ok[r] {
                         continue;
                     }
                     let (sim, start, _) = &runs[r];
@@ -338,6 +336,67 @@ mod tests {
                 Ok(Outcome::StoppedByObserver)
             );
             assert_eq!(reports[0].as_ref().map(|r| r.outputs), Ok(1001));
+        }
+    }
+
+    /// A run that diverges (here: from a NaN start) ends with the error its run alone gives,
+    /// and the others run on unchanged; fewer steps than the output interval give the start
+    /// only; a run stopped at its first output is reported as alone.
+    #[test]
+    fn a_diverging_lane_and_short_runs_are_reported_as_alone() {
+        let d = Design::builtin("ordinary").expect("built-in");
+        let model = Model::new(d.params(), Joint::Flexible, None);
+        let sim = |steps: u64, every: usize| {
+            Simulation::new(
+                model.clone(),
+                SimOptions {
+                    horizon: Horizon::Steps(steps),
+                    every,
+                    ..SimOptions::default()
+                },
+            )
+            .expect("valid")
+        };
+        let long = sim(500, 1);
+        let mut bad = long.initial();
+        bad.state.0[3] = f64::NAN;
+        for (sims, starts, stops) in [
+            (
+                vec![&long, &long, &long],
+                vec![long.initial(), bad, long.initial()],
+                vec![usize::MAX, usize::MAX, 1],
+            ),
+            (
+                vec![&sim(5, 7), &sim(5, 7)],
+                vec![long.initial(), bad],
+                vec![usize::MAX, usize::MAX],
+            ),
+        ] {
+            let mut runs: Vec<(&Simulation, Start, Record)> = sims
+                .iter()
+                .zip(&starts)
+                .zip(&stops)
+                .map(|((s, st), &stop_after)| {
+                    (
+                        *s,
+                        *st,
+                        Record {
+                            seen: Vec::new(),
+                            stop_after,
+                        },
+                    )
+                })
+                .collect();
+            let reports = run_batch(&mut runs);
+            for ((sim, start, record), report) in runs.iter().zip(&reports) {
+                let mut alone = Record {
+                    seen: Vec::new(),
+                    stop_after: record.stop_after,
+                };
+                let expected = sim.run_from(*start, &mut alone);
+                assert_eq!(format!("{report:?}"), format!("{expected:?}"));
+                assert_eq!(record.seen.len(), alone.seen.len());
+            }
         }
     }
 }

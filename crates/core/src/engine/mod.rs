@@ -26,9 +26,10 @@ pub use observers::{
 };
 pub use options::{Horizon, IntegratorKind, RunError, SimOptions, SimulationError};
 pub use run::{MAX_STEPS, Observer, Outcome, Output, RunReport, Simulation, Start};
+pub(crate) use step_limit::step_limit_given;
 pub use step_limit::{
     MIN_STEPS_PER_EXCITATION_PERIOD, RK4_STABILITY_MARGIN, StepLimit, rk4_stability_limit,
-    step_limit, step_limit_given,
+    step_limit,
 };
 pub use summary::{Amplitude, RunningSummary, Summary};
 pub use warnings::{

@@ -177,12 +177,14 @@ impl Simulation {
 
     /// [`Simulation::new`] with the model's step limit given: `step_limit(&model,
     /// opts.integrator)`, computed once for many models that share it
-    /// ([`super::step_limit_given`]).
-    pub fn with_step_limit(
+    /// ([`super::step_limit_given`]). Crate-internal: a wrong limit would skip the stability
+    /// check, so only callers that derive it from the model's own linear system use this.
+    pub(crate) fn with_step_limit(
         model: Model,
         opts: SimOptions,
         limit: Option<super::StepLimit>,
     ) -> Result<Self, SimulationError> {
+        debug_assert_eq!(limit, super::step_limit(&model, opts.integrator));
         if !(opts.dt_tau.is_finite() && opts.dt_tau > 0.0) {
             return Err(bad(
                 OptionField::DtTau,

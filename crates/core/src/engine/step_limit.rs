@@ -44,7 +44,7 @@ pub fn step_limit(model: &Model, integrator: IntegratorKind) -> Option<StepLimit
 /// [`step_limit`] of RK4 with its stability part given ([`rk4_stability_limit`]), for many
 /// models of one linear system (a map's cells differ only in the interference, which the
 /// linearisation does not see): the eigenvalue scan, most of a short run's cost, is done once.
-pub fn step_limit_given(model: &Model, stability: Option<StepLimit>) -> Option<StepLimit> {
+pub(crate) fn step_limit_given(model: &Model, stability: Option<StepLimit>) -> Option<StepLimit> {
     let d = &model.dimless;
     // The meshes follow a run-up's speed: their fastest is at its top speed.
     let mut fastest = d.omega_mesh[0].max(d.omega_mesh[1]) * model.excitation().max_speed_ratio();
