@@ -104,3 +104,32 @@ pub fn study_key(setups: &[(Design, VrSetup)], rest: &str) -> String {
         &format!("{};{rest}", options.join(";")),
     )
 }
+
+/// Writes a Q study's shard: per design (in the study's order) the indices of its cases
+/// (cells, F_H values) and their measurements.
+pub fn write_q_shard<'a>(
+    dir: &std::path::Path,
+    command: &str,
+    key: String,
+    setups: &[(Design, VrSetup)],
+    shard: geardyn::analysis::shard::Shard,
+    per_design: impl Iterator<Item = (&'a [usize], &'a [QCase])>,
+) -> Result<(), Failure> {
+    let cases: Vec<geardyn::shards::ShardCase<QCase>> = per_design
+        .enumerate()
+        .flat_map(|(d, (indices, cases))| {
+            indices
+                .iter()
+                .zip(cases)
+                .map(move |(&i, case)| (d, i, case.clone()))
+        })
+        .collect();
+    super::shard::write_shard(
+        dir,
+        command,
+        key,
+        setups.iter().map(|(d, _)| d),
+        shard,
+        &cases,
+    )
+}

@@ -9,13 +9,12 @@ use geardyn::analysis::vr::QCase;
 use geardyn::analysis::vr::{QCurve, VrSetup, linspace};
 use geardyn::design::Design;
 use geardyn::record::{RecordedQCurve, design_color, notes_markdown, write_vr_recording};
-use geardyn::shards::ShardCase;
 use geardyn::table::{Cell, Column, Table};
 
 use super::args::{QArgs, ShardArgs};
 use super::common::{self, CliResult, Failure, Recording};
-use super::shard::{read_shards, same_study, shard_in, skip_complete, write_shard};
-use super::vr::{progress_bar, q_cells, q_columns, setups, study_key};
+use super::shard::{read_shards, same_study, shard_in, skip_complete};
+use super::vr::{progress_bar, q_cells, q_columns, setups, study_key, write_q_shard};
 
 /// The command's name in shard files.
 pub const COMMAND: &str = "vr-curve";
@@ -117,22 +116,13 @@ pub fn run(a: VrCurveArgs) -> CliResult {
     }
     bar.finish_and_clear();
     if let (Some(shard), Some(dir)) = (shard, &a.shards.out) {
-        let cases: Vec<ShardCase<QCase>> = curves
-            .iter()
-            .enumerate()
-            .flat_map(|(d, c)| {
-                mine.iter()
-                    .zip(&c.cases)
-                    .map(move |(&i, case)| (d, i, case.clone()))
-            })
-            .collect();
-        write_shard(
+        write_q_shard(
             dir,
             COMMAND,
             key,
-            setups.iter().map(|(d, _)| d),
+            &setups,
             shard,
-            &cases,
+            curves.iter().map(|c| (&mine[..], &c.cases[..])),
         )?;
     }
     write_outputs(&a, &setups, &values, &curves, csv, recording)?;

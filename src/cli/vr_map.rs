@@ -11,13 +11,12 @@ use geardyn::analysis::vr::QCase;
 use geardyn::analysis::vr::{QGrid, QMap, VrSetup};
 use geardyn::design::Design;
 use geardyn::record::{RecordedQMap, notes_markdown, write_vr_recording};
-use geardyn::shards::ShardCase;
 use geardyn::table::{Column, Table};
 
 use super::args::{QArgs, ShardArgs};
 use super::common::{self, CliResult, Failure, Recording};
-use super::shard::{read_shards, same_study, shard_in, skip_complete, write_shard};
-use super::vr::{progress_bar, q_cells, q_columns, setups};
+use super::shard::{read_shards, same_study, shard_in, skip_complete};
+use super::vr::{progress_bar, q_cells, q_columns, setups, write_q_shard};
 
 /// The command's name in shard files.
 pub const COMMAND: &str = "vr-map";
@@ -119,23 +118,13 @@ pub fn run(a: VrMapArgs) -> CliResult {
         rayon::current_num_threads()
     );
     if let (Some(shard), Some(dir)) = (shard, &a.shards.out) {
-        let cases: Vec<ShardCase<QCase>> = maps
-            .iter()
-            .enumerate()
-            .flat_map(|(d, m)| {
-                m.cells
-                    .iter()
-                    .zip(&m.cases)
-                    .map(move |(&c, case)| (d, c, case.clone()))
-            })
-            .collect();
-        write_shard(
+        write_q_shard(
             dir,
             COMMAND,
             key,
-            setups.iter().map(|(d, _)| d),
+            &setups,
             shard,
-            &cases,
+            maps.iter().map(|m| (&m.cells[..], &m.cases[..])),
         )?;
     }
     write_outputs(&setups, maps, csv, recording)?;

@@ -464,7 +464,7 @@ fn case_run(observers: CaseObservers<'_>) -> CaseRun {
     CaseRun {
         summary: summary.finish(),
         startup_peak_to_peak_m: std::array::from_fn(|i| (swing.hi[i] - swing.lo[i]).max(0.0)),
-        sample_states: sampler.states,
+        sample_states: sampler.samples,
     }
 }
 

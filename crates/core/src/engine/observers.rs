@@ -13,16 +13,43 @@ use super::{
 use crate::error::{ErrorKind, Kinded};
 use crate::model::{Contact, ReducedState, Response};
 
-/// Keeps every `stride`-th output's [`Response`] (the start included).
-#[derive(Debug, Clone)]
-pub struct Sampler {
-    stride: u64,
-    seen: u64,
-    /// The kept responses, in time order.
-    pub samples: Vec<Response>,
+/// What a [`Sampler`] keeps of an output.
+pub trait Sample {
+    /// The kept value of `out`.
+    fn of(out: &Output<'_>) -> Self;
 }
 
-impl Sampler {
+/// Every observable in SI units.
+impl Sample for Response {
+    #[inline]
+    fn of(out: &Output<'_>) -> Self {
+        out.response()
+    }
+}
+
+/// The time and state: the run itself, from which every [`Response`] is recomputed bit for bit
+/// ([`crate::model::Model::response`]), in 15 numbers instead of a response's 60 (what a
+/// study's shard stores).
+impl Sample for (f64, ReducedState) {
+    #[inline]
+    fn of(out: &Output<'_>) -> Self {
+        (out.tau, out.state)
+    }
+}
+
+/// Keeps every `stride`-th output's [`Response`] (or another [`Sample`]), the start included.
+#[derive(Debug, Clone)]
+pub struct Sampler<T = Response> {
+    stride: u64,
+    seen: u64,
+    /// The kept samples, in time order.
+    pub samples: Vec<T>,
+}
+
+/// A sampler of times and states.
+pub type StateSampler = Sampler<(f64, ReducedState)>;
+
+impl<T> Sampler<T> {
     /// A sampler keeping every `stride`-th output (at least every one), with room for a run of
     /// `outputs` outputs.
     pub fn new(stride: usize, outputs: usize) -> Self {
@@ -35,46 +62,11 @@ impl Sampler {
     }
 }
 
-impl Observer for Sampler {
+impl<T: Sample> Observer for Sampler<T> {
     #[inline]
     fn observe(&mut self, out: &Output<'_>) -> ControlFlow<()> {
         if self.seen.is_multiple_of(self.stride) {
-            self.samples.push(out.response());
-        }
-        self.seen += 1;
-        ControlFlow::Continue(())
-    }
-}
-
-/// Keeps every `stride`-th output's time and state (the start included): the run itself, from
-/// which every [`Response`] is recomputed bit for bit ([`crate::model::Model::response`]), in
-/// 15 numbers instead of a response's 60 (what a study's shard stores).
-#[derive(Debug, Clone)]
-pub struct StateSampler {
-    stride: u64,
-    seen: u64,
-    /// The kept (τ, state) pairs, in time order.
-    pub states: Vec<(f64, ReducedState)>,
-}
-
-impl StateSampler {
-    /// A sampler keeping every `stride`-th output (at least every one), with room for a run of
-    /// `outputs` outputs.
-    pub fn new(stride: usize, outputs: usize) -> Self {
-        let stride = stride.max(1);
-        Self {
-            stride: stride as u64,
-            seen: 0,
-            states: Vec::with_capacity(outputs / stride + 1),
-        }
-    }
-}
-
-impl Observer for StateSampler {
-    #[inline]
-    fn observe(&mut self, out: &Output<'_>) -> ControlFlow<()> {
-        if self.seen.is_multiple_of(self.stride) {
-            self.states.push((out.tau, out.state));
+            self.samples.push(T::of(out));
         }
         self.seen += 1;
         ControlFlow::Continue(())
