@@ -215,6 +215,21 @@ fn rerun_on_path() -> bool {
         .is_some_and(|paths| std::env::split_paths(&paths).any(|dir| dir.join("rerun").is_file()))
 }
 
+/// Whether a spawned viewer has a display to open its window on. On Linux and the BSDs that
+/// takes `DISPLAY` or `WAYLAND_DISPLAY`: without them (a server, a cluster node, a container)
+/// the viewer exits at once and the recording sent to it would wait for it for ever.
+fn display_available() -> bool {
+    let unix_desktop = cfg!(any(
+        target_os = "linux",
+        target_os = "freebsd",
+        target_os = "openbsd",
+        target_os = "netbsd",
+        target_os = "dragonfly"
+    ));
+    let set = |name: &str| std::env::var_os(name).is_some_and(|v| !v.is_empty());
+    !unix_desktop || set("DISPLAY") || set("WAYLAND_DISPLAY")
+}
+
 /// Where a recording goes: a file being written under a temporary name, or a viewer.
 #[derive(Debug)]
 pub enum Recording {
@@ -249,14 +264,23 @@ impl Recording {
         let path = match (save, default_name) {
             (Some(p), _) => p.clone(),
             (None, None) => return Ok(None),
-            (None, Some(_)) if rerun_on_path() => return Ok(Some(Recording::Viewer)),
-            (None, Some(name)) => {
-                eprintln!(
-                    "note: the Rerun viewer is not on PATH (install it with `pip install rerun-sdk==0.36.3`); \
-                     saving to {name} instead"
-                );
-                PathBuf::from(name)
-            }
+            (None, Some(name)) => match (rerun_on_path(), display_available()) {
+                (true, true) => return Ok(Some(Recording::Viewer)),
+                (false, _) => {
+                    eprintln!(
+                        "note: the Rerun viewer is not on PATH (install it with `pip install rerun-sdk==0.36.3`); \
+                         saving to {name} instead"
+                    );
+                    PathBuf::from(name)
+                }
+                (true, false) => {
+                    eprintln!(
+                        "note: no display to open the Rerun viewer on (DISPLAY and WAYLAND_DISPLAY are \
+                         unset); saving to {name} instead: open it with `rerun {name}` where there is one"
+                    );
+                    PathBuf::from(name)
+                }
+            },
         };
         if path.extension().and_then(|e| e.to_str()) != Some("rrd") {
             return Err(Failure::bad_input(format!(

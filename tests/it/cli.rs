@@ -1016,3 +1016,45 @@ fn full_rate_too_large_is_refused_up_front() {
     assert_has(&run.stderr, "GB", "says the size");
     assert!(entries(dir.path()).is_empty(), "{:?}", entries(dir.path()));
 }
+
+/// With `rerun` on PATH but no display (a server, a cluster node), a command without `--save`
+/// saves its default file and says why, instead of spawning a viewer that exits at once and
+/// waiting for it for ever (an 8-case `study` did). The `rerun` here is a stand-in that
+/// leaves a mark if it is started.
+#[cfg(unix)]
+#[test]
+fn without_a_display_the_default_recording_is_saved_not_sent_to_a_viewer() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempdir();
+    let bin = dir.path().join("bin");
+    std::fs::create_dir(&bin).expect("a folder");
+    let fake = bin.join("rerun");
+    let mark = dir.path().join("rerun-was-started");
+    std::fs::write(
+        &fake,
+        format!("#!/bin/sh\ntouch '{}'\nexit 1\n", mark.display()),
+    )
+    .expect("writes");
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).expect("chmod");
+    let out = crate::common::cli::command()
+        .args(["simulate", "--design", "ordinary", "--duration", DURATION])
+        .current_dir(dir.path())
+        .env("PATH", &bin)
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("the geardyn binary starts");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert_has(
+        &stderr,
+        "no display to open the Rerun viewer on",
+        "the note",
+    );
+    assert_has(&stderr, "geardyn-ordinary.rrd", "the note names the file");
+    assert!(
+        dir.path().join("geardyn-ordinary.rrd").is_file(),
+        "{stderr}"
+    );
+    assert!(!mark.exists(), "a viewer was spawned");
+}
