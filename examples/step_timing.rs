@@ -6,7 +6,9 @@
 //! It times every compiled copy of the fused step this CPU can run (`StepPath`: FMA and
 //! portable; both give the same bits), batch by batch in turn so that they see the same load.
 //! The first line per joint is the path a model takes by default. Then the flexible step of
-//! `ordinary-geometric`, whose mesh stiffness is a Fourier series of 1 to 64 harmonics.
+//! `ordinary-geometric`, whose mesh stiffness is a Fourier series of 1 to 64 harmonics. Last,
+//! a whole summaries-only run (`engine::collect`: the amplitude summary of every step, no
+//! samples) against the bare step, in alternating batches: the cost of the output path.
 //!
 //! Run with `cargo run --release --example step_timing`.
 
@@ -14,6 +16,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use geardyn::design::{Design, Joint};
+use geardyn::engine::{Horizon, SimOptions, Simulation, collect};
 use geardyn::model::{Batch, FlexibleJoint, InitialCondition, Model, StepPath};
 use geardyn::solver::{Integrator, OdeSystem, Rk4};
 
@@ -53,6 +56,28 @@ fn min_ns_per_batch_step(mut batches: Vec<Batch<FlexibleJoint>>, y0: [[f64; 4]; 
         }
     }
     best
+}
+
+/// The fastest of `BATCHES` batches, in ns per step, of the bare default step and of a whole
+/// summaries-only run of `STEPS_PER_BATCH` steps of `sim` (set-up included), taking turns.
+fn min_ns_bare_and_summary(sim: &Simulation) -> anyhow::Result<(f64, f64)> {
+    let sys = sim.model().flexible();
+    let y0 = sim.initial().state.0;
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let (mut bare, mut summary) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..BATCHES {
+        let mut rk = Rk4::new(&sys, 0.0, y0, sim.options().dt_tau);
+        let start = Instant::now();
+        for _ in 0..STEPS_PER_BATCH {
+            rk.step();
+            black_box(rk.state());
+        }
+        bare = bare.min(start.elapsed().as_secs_f64() * 1e9 / STEPS_PER_BATCH as f64);
+        let start = Instant::now();
+        black_box(collect(sim, None, None, &stop)?);
+        summary = summary.min(start.elapsed().as_secs_f64() * 1e9 / STEPS_PER_BATCH as f64);
+    }
+    Ok((bare, summary))
 }
 
 fn main() -> anyhow::Result<()> {
@@ -138,5 +163,19 @@ fn main() -> anyhow::Result<()> {
             paths[0].name()
         );
     }
+    let sim = Simulation::new(
+        flexible.clone(),
+        SimOptions {
+            horizon: Horizon::Steps(STEPS_PER_BATCH as u64),
+            ..SimOptions::default()
+        },
+    )?;
+    let (bare, summary) = min_ns_bare_and_summary(&sim)?;
+    println!(
+        "summaries-only run, flexible: {summary:.1} ns per step against {bare:.1} ns for the \
+         bare step in the same minutes ({:.2}x; path {})",
+        summary / bare,
+        paths[0].name()
+    );
     Ok(())
 }

@@ -29,6 +29,7 @@ fn streamed_summaries_and_samples_equal_those_of_every_response() {
         ("ordinary", Joint::Flexible, IntegratorKind::Rk4),
         ("lightweight", Joint::Rigid, IntegratorKind::Rk4),
         ("ordinary", Joint::Flexible, IntegratorKind::Dopri5),
+        ("ordinary-geometric", Joint::Flexible, IntegratorKind::Rk4),
     ] {
         let p = prepared(name, joint, integrator);
         let sim = &p.simulation;
@@ -50,6 +51,69 @@ fn streamed_summaries_and_samples_equal_those_of_every_response() {
         assert_eq!(only.summary, plain, "{name} {joint:?} {integrator:?}");
         assert!(only.samples.is_empty());
         assert_eq!(only.report, collected.report);
+    }
+}
+
+/// The running summary evaluates the mesh forces (two cosines) only where a bound from the
+/// sweep's stiffness says they could raise the maximum. Over whole runs of the law and of a
+/// computed stiffness of 32 harmonics, both joints: the bound holds at every output (else a
+/// maximum could be missed), is within 1e-8 of the force (or of the static one) above it (it is
+/// the force of the sweep's stiffness, widened), and leaves the exact forces to a few outputs of the window.
+#[test]
+fn the_mesh_force_bound_holds_at_every_output_and_skips_most_of_them() {
+    for (name, joint) in [
+        ("ordinary", Joint::Flexible),
+        ("lightweight", Joint::Rigid),
+        ("ordinary-geometric", Joint::Flexible),
+        ("lightweight-geometric", Joint::Rigid),
+    ] {
+        let p = prepared(name, joint, IntegratorKind::Rk4);
+        let sim = &p.simulation;
+        let window_s = 0.5 * sim.duration_s();
+        let (mut outputs, mut in_window, mut evaluated) = (0u64, 0u64, 0u64);
+        let mut max = [f64::NEG_INFINITY; 2];
+        let static_n = sim.model().static_equilibrium().mesh_force_n;
+        sim.run(&mut |o: &Output<'_>| {
+            let f = o.mesh_forces_n();
+            let b = o
+                .mesh_force_bounds_n()
+                .expect("an RK4 run has its sweep's stiffness");
+            for j in 0..2 {
+                assert!(
+                    b[j] >= f[j],
+                    "{name} t {}: bound {} < force {}",
+                    o.t_s(),
+                    b[j],
+                    f[j]
+                );
+                assert!(
+                    b[j] - f[j] < 1e-8 * static_n[j].max(f[j].abs()),
+                    "{name}: bound {} for {} (static {})",
+                    b[j],
+                    f[j],
+                    static_n[j]
+                );
+            }
+            outputs += 1;
+            if o.t_s() >= window_s {
+                in_window += 1;
+                if (0..2).any(|j| b[j] > max[j]) {
+                    evaluated += 1;
+                    max = std::array::from_fn(|j| max[j].max(f[j]));
+                }
+            }
+            ControlFlow::Continue(())
+        })
+        .expect("runs");
+        assert!(
+            outputs > 50_000 && in_window > 25_000,
+            "{name}: {outputs} outputs"
+        );
+        let fraction = evaluated as f64 / in_window as f64;
+        assert!(
+            fraction < 0.05,
+            "{name}: forces evaluated at {fraction} of the window"
+        );
     }
 }
 

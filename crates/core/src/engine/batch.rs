@@ -5,11 +5,12 @@
 
 use std::ops::ControlFlow;
 
+use super::run::Scales;
 use super::{
     IntegratorKind, Observer, Outcome, Output, RunReport, Simulation, SimulationError, Start,
 };
 use crate::design::Joint;
-use crate::model::{Batch, ReducedState};
+use crate::model::{Batch, FlexibleJoint, ReducedState, RigidJoint};
 use crate::solver::{DIVERGENCE_LIMIT, SolverStats, check_finite};
 
 /// How many runs one batched step holds.
@@ -94,7 +95,7 @@ pub fn run_batch<O: Observer>(
             let mut batch = Batch::new(lanes, tau0, h);
             drive(
                 runs,
-                |y: &mut [[f64; 4]; 14]| batch.step(y),
+                &mut batch,
                 |s: &ReducedState| s.0,
                 |y: &[f64; 14]| ReducedState(*y),
             )
@@ -107,11 +108,39 @@ pub fn run_batch<O: Observer>(
             let mut batch = Batch::new(lanes, tau0, h);
             drive(
                 runs,
-                |y: &mut [[f64; 4]; 12]| batch.step(y),
+                &mut batch,
                 ReducedState::rigid,
                 ReducedState::from_rigid,
             )
         }
+    }
+}
+
+/// The batched step of one joint, as [`drive`] uses it.
+trait LaneStep<const N: usize> {
+    /// One step of every lane.
+    fn step(&mut self, y: &mut [[f64; 4]; N]);
+    /// Lane `r`'s mesh stiffness factors now.
+    fn mesh_stiffness_now(&self, r: usize) -> [f64; 2];
+}
+
+impl LaneStep<14> for Batch<FlexibleJoint> {
+    #[inline]
+    fn step(&mut self, y: &mut [[f64; 4]; 14]) {
+        Batch::<FlexibleJoint>::step(self, y);
+    }
+    fn mesh_stiffness_now(&self, r: usize) -> [f64; 2] {
+        Batch::mesh_stiffness_now(self, r)
+    }
+}
+
+impl LaneStep<12> for Batch<RigidJoint> {
+    #[inline]
+    fn step(&mut self, y: &mut [[f64; 4]; 12]) {
+        Batch::<RigidJoint>::step(self, y);
+    }
+    fn mesh_stiffness_now(&self, r: usize) -> [f64; 2] {
+        Batch::mesh_stiffness_now(self, r)
     }
 }
 
@@ -126,7 +155,7 @@ fn lanes_of<O>(runs: &[(&Simulation, Start, O)]) -> ([f64; 4], [f64; 4]) {
 
 fn drive<const N: usize, O: Observer>(
     runs: &mut [(&Simulation, Start, O)],
-    mut step: impl FnMut(&mut [[f64; 4]; N]),
+    batch: &mut impl LaneStep<N>,
     narrow: impl Fn(&ReducedState) -> [f64; N],
     widen: impl Fn(&[f64; N]) -> ReducedState,
 ) -> Vec<Result<RunReport, SimulationError>> {
@@ -148,15 +177,19 @@ fn drive<const N: usize, O: Observer>(
         stats: stats(lane.steps),
         end: lane.last,
     };
+    let scales: Vec<Scales> = runs.iter().map(|r| Scales::of(r.0.model())).collect();
     let mut lanes: Vec<Lane> = runs
         .iter_mut()
-        .map(|(sim, start, observer)| {
-            let first = Output {
-                tau: start.tau,
-                state: widen(&narrow(&start.state)),
-                step: 0,
-                model: sim.model(),
-            };
+        .enumerate()
+        .map(|(r, (sim, start, observer))| {
+            let first = Output::new(
+                start.tau,
+                widen(&narrow(&start.state)),
+                0,
+                sim.model(),
+                Scales::of(sim.model()),
+                Some(batch.mesh_stiffness_now(r)),
+            );
             let mut lane = Lane {
                 outputs: 1,
                 steps: 0,
@@ -178,7 +211,7 @@ fn drive<const N: usize, O: Observer>(
     let mut k = every;
     while k <= steps && running > 0 {
         for _ in 0..every {
-            step(&mut y);
+            batch.step(&mut y);
             taken += 1;
             // Every lane's bound, checked lane-major in a few packed compares; a running lane
             // that is not bounded is reported as its run alone would be (a lane that has ended
@@ -210,12 +243,14 @@ fn drive<const N: usize, O: Observer>(
             }
             let (sim, start, observer) = &mut runs[r];
             let state: [f64; N] = std::array::from_fn(|i| y[i][r]);
-            let out = Output {
-                tau: start.tau + k as f64 * sim.options().dt_tau,
-                state: widen(&state),
-                step: k,
-                model: sim.model(),
-            };
+            let out = Output::new(
+                start.tau + k as f64 * sim.options().dt_tau,
+                widen(&state),
+                k,
+                sim.model(),
+                scales[r],
+                Some(batch.mesh_stiffness_now(r)),
+            );
             lane.outputs += 1;
             if let ControlFlow::Break(()) = observer.observe(&out) {
                 lane.steps = taken;

@@ -6,7 +6,7 @@ use std::ops::ControlFlow;
 use super::{Horizon, IntegratorKind, SimOptions, SimulationError};
 use crate::design::Joint;
 use crate::error::OptionField;
-use crate::model::{Contact, Dof, Model, ReducedState, Response};
+use crate::model::{Contact, Dof, Model, ReducedState, Response, Stage};
 use crate::solver::{Dopri5, Dopri5Options, Integrator, OdeSystem, Rk4, SolverStats};
 
 /// How a run ended.
@@ -51,12 +51,57 @@ pub struct Output<'a> {
     /// Steps taken from the run's start to this output (0 for the start).
     pub step: u64,
     pub(super) model: &'a Model,
+    pub(super) scales: Scales,
+    /// The mesh stiffness factors at τ from the integrator's phasor sweep (within 1e-13 of
+    /// [`crate::model::Excitation::mesh_stiffness_at`]), when it has them.
+    pub(super) mesh_stiffness_hint: Option<[f64; 2]>,
+}
+
+/// A model's time and length scales, computed once per run rather than at every output
+/// (ω_n is the square root of a ratio of equivalent masses, each a division).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Scales {
+    /// ω_n (rad/s): τ = ω_n t.
+    pub(super) omega_n_rad_s: f64,
+    /// The length scale b (m) of the dimensionless displacements.
+    pub(super) length_scale_m: f64,
+}
+
+impl Scales {
+    pub(super) fn of(model: &Model) -> Self {
+        Self {
+            omega_n_rad_s: model.physical.omega_n_rad_s(),
+            length_scale_m: model.physical.length_scale_m(),
+        }
+    }
+}
+
+impl<'a> Output<'a> {
+    /// The output at τ of `model`, `step` steps from its run's start.
+    pub(super) fn new(
+        tau: f64,
+        state: ReducedState,
+        step: u64,
+        model: &'a Model,
+        scales: Scales,
+        mesh_stiffness_hint: Option<[f64; 2]>,
+    ) -> Self {
+        Self {
+            tau,
+            state,
+            step,
+            model,
+            scales,
+            mesh_stiffness_hint,
+        }
+    }
 }
 
 impl Output<'_> {
     /// Physical time (s).
+    #[inline]
     pub fn t_s(&self) -> f64 {
-        self.tau / self.model.physical.omega_n_rad_s()
+        self.tau / self.scales.omega_n_rad_s
     }
 
     /// The model.
@@ -70,19 +115,28 @@ impl Output<'_> {
     }
 
     /// δ1, δ2, x1, x2, x4, x5, x6 (m), in [`Dof::ALL`] order.
+    #[inline]
     pub fn displacements_m(&self) -> [f64; 7] {
-        let b = self.model.physical.length_scale_m();
+        let b = self.scales.length_scale_m;
         self.state.positions().map(|x| x * b)
     }
 
     /// The displacement of one coordinate (m).
     pub fn displacement_m(&self, dof: Dof) -> f64 {
-        self.state.position(dof) * self.model.physical.length_scale_m()
+        self.state.position(dof) * self.scales.length_scale_m
     }
 
     /// Mesh forces F_m1, F_m2 (N).
     pub fn mesh_forces_n(&self) -> [f64; 2] {
         self.model.mesh_forces_n(self.tau, &self.state)
+    }
+
+    /// Upper bounds on [`Output::mesh_forces_n`] without trigonometry, when the integrator's
+    /// sweep gives the mesh stiffness here ([`Model::mesh_force_bounds_n`]); `None` otherwise.
+    #[inline]
+    pub fn mesh_force_bounds_n(&self) -> Option<[f64; 2]> {
+        self.mesh_stiffness_hint
+            .map(|k| self.model.mesh_force_bounds_n(&self.state, k))
     }
 
     /// Contact state of mesh 1, mesh 2, bearings 1, 2, 4.
@@ -107,7 +161,7 @@ impl<F: FnMut(&Output<'_>) -> ControlFlow<()>> Observer for F {
 }
 
 impl<T: Observer> Observer for Option<T> {
-    #[inline]
+    #[inline(always)]
     fn observe(&mut self, out: &Output<'_>) -> ControlFlow<()> {
         match self {
             Some(o) => o.observe(out),
@@ -119,7 +173,7 @@ impl<T: Observer> Observer for Option<T> {
 macro_rules! tuple_observer {
     ($($name:ident),+) => {
         impl<$($name: Observer),+> Observer for ($($name,)+) {
-            #[inline]
+            #[inline(always)]
             #[allow(non_snake_case)]
             fn observe(&mut self, out: &Output<'_>) -> ControlFlow<()> {
                 let ($($name,)+) = self;
@@ -354,7 +408,7 @@ impl Simulation {
         Ok(out)
     }
 
-    fn drive<const N: usize, S: OdeSystem<N>>(
+    fn drive<const N: usize, S: OdeSystem<N, Stage = Stage>>(
         &self,
         sys: &S,
         tau0: f64,
@@ -384,7 +438,7 @@ impl Simulation {
 
     fn drive_with<const N: usize>(
         &self,
-        integ: &mut impl Integrator<N>,
+        integ: &mut impl Integrator<N, Stage = Stage>,
         tau0: f64,
         y0: [f64; N],
         widen: impl Fn(&[f64; N]) -> ReducedState,
@@ -393,59 +447,64 @@ impl Simulation {
         let every = self.opts.every as u64;
         let h = self.opts.dt_tau;
         let model = &self.model;
-        let output = |tau: f64, step: u64, y: &[f64; N]| Output {
-            tau,
-            state: widen(y),
-            step,
-            model,
-        };
-        let first = output(tau0, 0, &y0);
-        let mut last = Start {
-            tau: tau0,
-            state: first.state,
+        let scales = Scales::of(model);
+        let output = |tau: f64, step: u64, y: &[f64; N], stage: Option<Stage>| {
+            Output::new(tau, widen(y), step, model, scales, stage.map(|s| s.k_mesh))
         };
         let mut outputs = 1;
-        let report = |outcome, outputs, stats, end| RunReport {
+        let report = |outcome, outputs, stats, tau, y: &[f64; N]| RunReport {
             outcome,
             outputs,
             stats,
-            end,
+            end: Start {
+                tau,
+                state: widen(y),
+            },
         };
+        let first = output(tau0, 0, &y0, integ.stage_now());
         if observer.observe(&first).is_break() {
             return Ok(report(
                 super::Outcome::StoppedByObserver,
                 outputs,
                 integ.stats(),
-                last,
+                tau0,
+                &y0,
             ));
         }
-        let wn = model.physical.omega_n_rad_s();
+        let wn = scales.omega_n_rad_s;
+        // The last output's time and state, kept as the integrator returned them: the end of
+        // the run is built from them once, not copied at every output.
+        let (mut tau_last, mut y) = (tau0, y0);
         let mut k = every;
         while k <= self.steps {
             let tau = tau0 + k as f64 * h;
-            let y = integ
+            y = integ
                 .advance_to_step(tau, k)
                 .map_err(|stop| SimulationError::Stopped {
                     t_s: integ.tau() / wn,
                     stop,
                     stats: integ.stats(),
                 })?;
+            tau_last = tau;
             outputs += 1;
-            let out = output(tau, k, &y);
-            last = Start {
-                tau,
-                state: out.state,
-            };
+            let out = output(tau, k, &y, integ.stage_now());
             if observer.observe(&out).is_break() {
                 return Ok(report(
                     Outcome::StoppedByObserver,
                     outputs,
                     integ.stats(),
-                    last,
+                    tau,
+                    &y,
                 ));
             }
             k += every;
         }
-        Ok(report(Outcome::Completed, outputs, integ.stats(), last))
+        Ok(report(
+            Outcome::Completed,
+            outputs,
+            integ.stats(),
+            tau_last,
+            &y,
+        ))
     }
 }

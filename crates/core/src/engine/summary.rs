@@ -20,58 +20,76 @@ pub struct Amplitude {
     pub max: f64,
 }
 
+/// The running moments and extremes of the seven displacements, as arrays rather than one
+/// struct per coordinate, so that each output's update is a few packed operations (the same
+/// operations per coordinate, in the same order, as one accumulator each).
 #[derive(Debug, Clone, Copy)]
-struct Accumulator {
+struct Moments {
     n: u64,
-    sum: f64,
-    sum_sq: f64,
-    min: f64,
-    max: f64,
-    shift: f64,
+    sum: [f64; 7],
+    sum_sq: [f64; 7],
+    min: [f64; 7],
+    max: [f64; 7],
+    /// Each signal's first value: shifting by it keeps the variance accurate for offset
+    /// signals.
+    shift: [f64; 7],
 }
 
-impl Accumulator {
+impl Moments {
     fn new() -> Self {
         Self {
             n: 0,
-            sum: 0.0,
-            sum_sq: 0.0,
-            min: f64::INFINITY,
-            max: f64::NEG_INFINITY,
-            shift: 0.0,
+            sum: [0.0; 7],
+            sum_sq: [0.0; 7],
+            min: [f64::INFINITY; 7],
+            max: [f64::NEG_INFINITY; 7],
+            shift: [0.0; 7],
         }
     }
 
-    fn push(&mut self, v: f64) {
+    #[inline(always)]
+    fn push(&mut self, v: [f64; 7]) {
         if self.n == 0 {
-            // Shifting by the first value keeps the variance accurate for offset signals.
             self.shift = v;
         }
-        let d = v - self.shift;
         self.n += 1;
-        self.sum += d;
-        self.sum_sq += d * d;
-        // Compare-selects rather than `f64::min`/`max`, whose NaN rules cost a fix-up per value
-        // on every output; the integrators hand over finite states only (`Stop::Diverged` ends
-        // a run first), and for finite values the two agree.
-        if v < self.min {
-            self.min = v;
-        }
-        if v > self.max {
-            self.max = v;
+        // One index over six arrays of the seven coordinates.
+        #[allow(clippy::needless_range_loop)]
+        for i in 0..7 {
+            let d = v[i] - self.shift[i];
+            self.sum[i] += d;
+            self.sum_sq[i] += d * d;
+            // Compare-selects written as selects (not conditional stores), which compile to
+            // packed min/max; `f64::min`/`max` would add a NaN fix-up per value on every
+            // output. The integrators hand over finite states only (`Stop::Diverged` ends a
+            // run first), and for finite values the two agree.
+            self.min[i] = if v[i] < self.min[i] {
+                v[i]
+            } else {
+                self.min[i]
+            };
+            self.max[i] = if v[i] > self.max[i] {
+                v[i]
+            } else {
+                self.max[i]
+            };
         }
     }
 
-    fn amplitude(&self) -> Amplitude {
+    fn amplitude(&self, i: usize) -> Amplitude {
         let n = self.n.max(1) as f64;
-        let mean_d = self.sum / n;
-        let var = (self.sum_sq / n - mean_d * mean_d).max(0.0);
+        let mean_d = self.sum[i] / n;
+        let var = (self.sum_sq[i] / n - mean_d * mean_d).max(0.0);
         Amplitude {
-            peak_to_peak: if self.n > 0 { self.max - self.min } else { 0.0 },
+            peak_to_peak: if self.n > 0 {
+                self.max[i] - self.min[i]
+            } else {
+                0.0
+            },
             rms: var.sqrt(),
-            mean: self.shift + mean_d,
-            min: self.min,
-            max: self.max,
+            mean: self.shift[i] + mean_d,
+            min: self.min[i],
+            max: self.max[i],
         }
     }
 }
@@ -121,7 +139,9 @@ impl Summary {
 #[derive(Debug, Clone)]
 pub struct RunningSummary {
     window_start_s: f64,
-    acc: [Accumulator; 7],
+    /// Whether an observed output has reached the window (times only grow in a run).
+    in_window: bool,
+    moments: Moments,
     separated: [u64; 5],
     back: [u64; 5],
     peak: [f64; 7],
@@ -135,7 +155,8 @@ impl RunningSummary {
     pub fn new(window_start_s: f64, static_mesh_force_n: [f64; 2]) -> Self {
         Self {
             window_start_s,
-            acc: [Accumulator::new(); 7],
+            in_window: false,
+            moments: Moments::new(),
             separated: [0; 5],
             back: [0; 5],
             peak: [0.0; 7],
@@ -171,20 +192,22 @@ impl RunningSummary {
         if t_s < self.window_start_s {
             return;
         }
-        for (a, x) in self.acc.iter_mut().zip(v) {
-            a.push(x);
-        }
+        self.push_window(v, contact);
         for (m, f) in self.max_mesh_force_n.iter_mut().zip(mesh_force_n) {
             if f > *m {
                 *m = f;
             }
         }
+    }
+
+    /// The window's moments and contact counts of one output (counted without branches: near
+    /// a contact's edge its state changes unpredictably from output to output).
+    #[inline(always)]
+    fn push_window(&mut self, v: [f64; 7], contact: &[Contact; 5]) {
+        self.moments.push(v);
         for (k, c) in contact.iter().enumerate() {
-            match c {
-                Contact::Separated => self.separated[k] += 1,
-                Contact::Back => self.back[k] += 1,
-                Contact::Drive => {}
-            }
+            self.separated[k] += u64::from(*c == Contact::Separated);
+            self.back[k] += u64::from(*c == Contact::Back);
         }
     }
 
@@ -193,20 +216,18 @@ impl RunningSummary {
     fn push_peaks(&mut self, v: [f64; 7]) {
         for (p, x) in self.peak.iter_mut().zip(v) {
             let a = x.abs();
-            if a > *p {
-                *p = a;
-            }
+            *p = if a > *p { a } else { *p };
         }
     }
 
     /// The summary so far.
     pub fn finish(&self) -> Summary {
-        let n = self.acc[0].n;
+        let n = self.moments.n;
         let frac = |c: &[u64; 5]| c.map(|k| k as f64 / n.max(1) as f64);
         Summary {
             window_start_s: self.window_start_s,
             samples: n,
-            dof: self.acc.map(|a| a.amplitude()),
+            dof: std::array::from_fn(|i| self.moments.amplitude(i)),
             separated_fraction: frac(&self.separated),
             back_fraction: frac(&self.back),
             startup_peak_m: self.peak,
@@ -217,16 +238,28 @@ impl RunningSummary {
 }
 
 impl Observer for RunningSummary {
-    #[inline]
+    #[inline(always)]
     fn observe(&mut self, o: &Output<'_>) -> ControlFlow<()> {
-        let t_s = o.t_s();
         let v = o.displacements_m();
-        if t_s < self.window_start_s {
-            // Before the window only the start-up peak counts: the contacts and the mesh
-            // forces (two cosines each output) are not needed.
-            self.push_peaks(v);
-        } else {
-            self.push_values(t_s, v, &o.contacts(), o.mesh_forces_n());
+        self.push_peaks(v);
+        if !self.in_window {
+            if o.t_s() < self.window_start_s {
+                // Before the window only the start-up peak counts.
+                return ControlFlow::Continue(());
+            }
+            self.in_window = true;
+        }
+        self.push_window(v, &o.contacts());
+        // The mesh forces cost two cosines: with the sweep's stiffness at hand they are
+        // evaluated only where a bound without trigonometry says they could raise a maximum,
+        // which leaves the maxima the bits of evaluating them at every output.
+        let could_rise = o
+            .mesh_force_bounds_n()
+            .is_none_or(|bound| bound.iter().zip(&self.max_mesh_force_n).any(|(b, m)| b > m));
+        if could_rise {
+            for (m, f) in self.max_mesh_force_n.iter_mut().zip(o.mesh_forces_n()) {
+                *m = if f > *m { f } else { *m };
+            }
         }
         ControlFlow::Continue(())
     }

@@ -101,6 +101,13 @@ impl<J> Batch<J> {
     pub fn shares_sweep(&self) -> bool {
         self.sweeps.shared
     }
+
+    /// Run `lane`'s mesh stiffness factors at the steps reached, from its sweep (within 1e-13
+    /// of [`super::Excitation::mesh_stiffness_at`]).
+    pub fn mesh_stiffness_now(&self, lane: usize) -> [f64; 2] {
+        let sweep = if self.sweeps.shared { 0 } else { lane };
+        crate::solver::StageSweep::now(&self.sweeps.lanes[sweep]).k_mesh
+    }
 }
 
 macro_rules! batch_step_of {

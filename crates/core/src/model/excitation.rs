@@ -38,6 +38,8 @@ pub struct Excitation {
     /// The whole series, for the higher harmonics; `None` for one-harmonic shapes (the law).
     higher: Option<Box<[StiffnessSeries; 2]>>,
     kappa_mesh: [f64; 2],
+    /// A bound on |mesh stiffness factor| over every phase ([`Excitation::mesh_stiffness_bound`]).
+    mesh_stiffness_bound: [f64; 2],
     kappa_b: [f64; 3],
     eps_b: [f64; 3],
     te_amp: [f64; 2],
@@ -164,6 +166,8 @@ impl Excitation {
                 .any(|m| m.harmonics() > 1)
                 .then(|| Box::new(d.mesh_series)),
             kappa_mesh: [1.0, d.kappa2],
+            mesh_stiffness_bound: [0, 1]
+                .map(|j| [1.0, d.kappa2][j].abs() * d.mesh_series[j].abs_bound()),
             kappa_b: d.kappa_b,
             eps_b: d.eps_b,
             te_amp: [
@@ -284,6 +288,12 @@ impl Excitation {
         let (s0, c0) = crate::math::sin_cos(self.omega[0] * c + self.phase[0]);
         let (s1, c1) = crate::math::sin_cos(self.omega[1] * c + self.phase[1]);
         self.mesh_factors([c0, c1], [s0, s1])
+    }
+
+    /// An upper bound on |[`Excitation::mesh_stiffness_at`]| of each mesh over every τ:
+    /// |κ_j| (1 + Σ_h (|a_h| + |b_h|)), without trigonometry.
+    pub fn mesh_stiffness_bound(&self) -> [f64; 2] {
+        self.mesh_stiffness_bound
     }
 
     /// cos(Ω_ej τ + φ_j) of each transmission error, read back from a stage's accelerations
@@ -470,5 +480,9 @@ impl crate::solver::StageSweep<Stage> for PhasorSweep {
     #[inline(always)]
     fn next_step(&mut self) -> [Stage; 3] {
         PhasorSweep::next_step(self)
+    }
+
+    fn now(&self) -> Stage {
+        self.start_stage
     }
 }

@@ -81,6 +81,28 @@ impl Model {
         ]
     }
 
+    /// Upper bounds on [`Model::mesh_forces_n`] of `state` given mesh stiffness factors
+    /// `k_mesh` within 1e-9 of [`super::Excitation::mesh_stiffness_bound`] of the exact ones
+    /// (a phasor sweep's are within 1e-13), without trigonometry: the forces of `k_mesh`
+    /// widened by that error times |dead zone| and by 1e-12 of the terms' magnitudes for the
+    /// rounding of both evaluations. A running maximum need evaluate the exact forces only
+    /// where a bound exceeds it.
+    #[inline]
+    pub fn mesh_force_bounds_n(&self, state: &ReducedState, k_mesh: [f64; 2]) -> [f64; 2] {
+        let y = &state.0;
+        let d = &self.dimless;
+        let p = &self.physical;
+        let k_bound = self.excitation().mesh_stiffness_bound();
+        let force = p.mesh_stiffness_n_per_m[0] * p.length_scale_m();
+        let damping = [d.two_zeta1 * y[7], d.d2 * y[8]];
+        std::array::from_fn(|j| {
+            let gap = dead_zone(y[j], d.beta_mesh[j]);
+            let spring = k_mesh[j] * gap;
+            let error = 1e-9 * k_bound[j] * gap.abs() + 1e-12 * (spring.abs() + damping[j].abs());
+            (spring + damping[j]) * force + error * force.abs()
+        })
+    }
+
     /// The observables of the reduced state at τ.
     pub fn response(&self, tau: f64, state: &ReducedState) -> Response {
         let p = &self.physical;

@@ -290,6 +290,8 @@ impl<'a, const N: usize, S: OdeSystem<N>> Dopri5<'a, N, S> {
 }
 
 impl<const N: usize, S: OdeSystem<N>> Integrator<N> for Dopri5<'_, N, S> {
+    type Stage = S::Stage;
+
     fn tau(&self) -> f64 {
         self.out_tau
     }

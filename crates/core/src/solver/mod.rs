@@ -17,6 +17,14 @@ pub use system::{MAX_SWITCHES, OdeSystem, StageSweep, TimeSweep, rk4_classical_s
 
 /// A solution being stepped forward in τ.
 pub trait Integrator<const N: usize> {
+    /// The system's time-varying terms at one instant ([`OdeSystem::Stage`]).
+    type Stage;
+    /// The time-varying terms at [`Integrator::tau`] when the integrator has them at no cost
+    /// (a fixed-step sweep's, within rounding of [`OdeSystem::stage`]); `None` otherwise.
+    #[inline]
+    fn stage_now(&self) -> Option<Self::Stage> {
+        None
+    }
     /// The time the solution has reached.
     fn tau(&self) -> f64;
     /// The state at [`Integrator::tau`].

@@ -1,6 +1,8 @@
 //! Classical fixed-step fourth-order Runge-Kutta in τ (the paper's integrator).
 
-use super::{Integrator, OdeSystem, SolverStats, Stop, check_finite, rk4_classical_step};
+use super::{
+    Integrator, OdeSystem, SolverStats, StageSweep, Stop, check_finite, rk4_classical_step,
+};
 
 /// How the RK4 stepper obtains the time-varying terms.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -60,22 +62,39 @@ impl<'a, const N: usize, S: OdeSystem<N>> Rk4<'a, N, S> {
     pub fn step(&mut self) {
         match self.mode {
             StageMode::Sweep => self.sys.rk4_step(&mut self.sweep, self.h, &mut self.y),
-            StageMode::Exact => {
-                let t = self.tau0 + self.n as f64 * self.h;
-                let t1 = self.tau0 + (self.n + 1) as f64 * self.h;
-                let stages = [
-                    self.sys.stage(t),
-                    self.sys.stage(t + 0.5 * self.h),
-                    self.sys.stage(t1),
-                ];
-                rk4_classical_step(self.sys, &stages, self.h, &mut self.y);
-            }
+            StageMode::Exact => self.exact_step(),
         }
         self.n += 1;
+    }
+
+    /// The reference path's step, out of line: inlined, it made the stepping loop of every
+    /// run too large to inline where outputs are taken.
+    #[inline(never)]
+    fn exact_step(&mut self) {
+        let t = self.tau0 + self.n as f64 * self.h;
+        let t1 = self.tau0 + (self.n + 1) as f64 * self.h;
+        let stages = [
+            self.sys.stage(t),
+            self.sys.stage(t + 0.5 * self.h),
+            self.sys.stage(t1),
+        ];
+        rk4_classical_step(self.sys, &stages, self.h, &mut self.y);
     }
 }
 
 impl<const N: usize, S: OdeSystem<N>> Integrator<N> for Rk4<'_, N, S> {
+    type Stage = S::Stage;
+
+    /// The sweep's terms at the current step (none on the exact path, which keeps no sweep
+    /// in step).
+    #[inline]
+    fn stage_now(&self) -> Option<S::Stage> {
+        match self.mode {
+            StageMode::Sweep => Some(self.sweep.now()),
+            StageMode::Exact => None,
+        }
+    }
+
     fn tau(&self) -> f64 {
         self.tau0 + self.n as f64 * self.h
     }
@@ -102,7 +121,7 @@ impl<const N: usize, S: OdeSystem<N>> Integrator<N> for Rk4<'_, N, S> {
     }
 
     /// Steps until `steps` steps are taken (`tau_target` is τ0 + steps h).
-    #[inline]
+    #[inline(always)]
     fn advance_to_step(&mut self, tau_target: f64, steps: u64) -> Result<[f64; N], Stop> {
         if steps < self.n {
             return Err(Stop::Backwards {

@@ -81,6 +81,9 @@ pub fn rk4_classical_step<const N: usize, S: OdeSystem<N>>(
 pub trait StageSweep<S> {
     /// The terms at the start, midpoint and end of the next step.
     fn next_step(&mut self) -> [S; 3];
+
+    /// The terms at the start of the next step: where the steps so far have reached.
+    fn now(&self) -> S;
 }
 
 /// The stage items of an [`OdeSystem`] whose right-hand side needs only the time: `Stage = f64`
@@ -122,5 +125,9 @@ impl StageSweep<f64> for TimeSweep {
         self.n += 1;
         let t1 = self.tau0 + self.n as f64 * self.h;
         [t, t + 0.5 * self.h, t1]
+    }
+
+    fn now(&self) -> f64 {
+        self.tau0 + self.n as f64 * self.h
     }
 }

@@ -98,6 +98,16 @@ impl StiffnessSeries {
         acc_even + acc_odd
     }
 
+    /// 1 + Σ_h (|a_h| + |b_h|): no phase gives |k / k_mean| above it (a bound, not the peak:
+    /// [`StiffnessSeries::peak_factor`] is the peak).
+    pub fn abs_bound(&self) -> f64 {
+        1.0 + self.cos[..self.count]
+            .iter()
+            .zip(&self.sin[..self.count])
+            .map(|(a, b)| a.abs() + b.abs())
+            .sum::<f64>()
+    }
+
     /// k / k_mean at mesh phase ψ (rad).
     pub fn factor_at(&self, phase_rad: f64) -> f64 {
         let (s, c) = crate::math::sin_cos(phase_rad);
