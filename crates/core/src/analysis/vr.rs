@@ -219,6 +219,9 @@ pub struct Projector {
     cos: Vec<f64>,
     total: usize,
     pushed: usize,
+    /// `pushed` modulo the samples per period, kept by counting: a division per sample cost a
+    /// batched Q map about a fifth of its time.
+    phase: usize,
     s: f64,
     c: f64,
 }
@@ -235,6 +238,7 @@ impl Projector {
             cos,
             total: n * periods.max(1),
             pushed: 0,
+            phase: 0,
             s: 0.0,
             c: 0.0,
         }
@@ -253,10 +257,11 @@ impl Projector {
             return;
         }
         let w = if k == 0 || k == self.total { 0.5 } else { 1.0 };
-        let j = k % self.sin.len();
+        let j = self.phase;
         self.s += w * x * self.sin[j];
         self.c += w * x * self.cos[j];
         self.pushed += 1;
+        self.phase = if j + 1 == self.sin.len() { 0 } else { j + 1 };
     }
 
     /// Whether every sample has been pushed.
