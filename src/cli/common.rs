@@ -11,7 +11,7 @@ use geardyn::design::Design;
 use geardyn::engine::{Collected, Outcome};
 use geardyn::error::{ErrorKind, Kinded, OptionField};
 use geardyn::files::{AtomicFile, TextOutput};
-use geardyn::record::{Layout, RecordError, Sink};
+use geardyn::record::{Layout, RecordError, Sink, Viewer};
 use geardyn::table::Table;
 
 /// Exit code for bad input (a design file, an option, an output path): fix the input.
@@ -241,8 +241,28 @@ pub enum Recording {
         /// The `.rbl` files beside it.
         layouts: Vec<(Layout, AtomicFile)>,
     },
-    /// A viewer spawned from `rerun` on PATH.
-    Viewer,
+    /// A viewer spawned from `rerun` on PATH when the recording was reserved; if it is not
+    /// listening by the time the recording is written, the recording goes to `fallback`.
+    Viewer {
+        /// The viewer.
+        viewer: Viewer,
+        /// The default file, if the viewer did not start.
+        fallback: PathBuf,
+        /// Whether the fallback file gets its layout files beside it.
+        layouts: bool,
+    },
+}
+
+/// How long a recording waits for a spawned viewer to listen before it is saved to a file
+/// instead: `GEARDYN_VIEWER_WAIT_S` seconds, 20 by default (a viewer binds its port within a
+/// second or two of starting; one that cannot open its window never does).
+fn viewer_wait() -> std::time::Duration {
+    let seconds = std::env::var("GEARDYN_VIEWER_WAIT_S")
+        .ok()
+        .and_then(|v| v.parse::<f64>().ok())
+        .filter(|s| s.is_finite() && *s >= 0.0)
+        .unwrap_or(20.0);
+    std::time::Duration::from_secs_f64(seconds.min(3600.0))
 }
 
 /// What a recording wrote.
@@ -252,6 +272,8 @@ pub struct Written {
     pub recording: Option<PathBuf>,
     /// The layout files beside it.
     pub layouts: Vec<(Layout, PathBuf)>,
+    /// How long the writing took (s), without any wait for a viewer to start.
+    pub seconds: f64,
 }
 
 impl Recording {
@@ -265,7 +287,19 @@ impl Recording {
             (Some(p), _) => p.clone(),
             (None, None) => return Ok(None),
             (None, Some(name)) => match (rerun_on_path(), display_available()) {
-                (true, true) => return Ok(Some(Recording::Viewer)),
+                (true, true) => match Viewer::spawn() {
+                    Ok(viewer) => {
+                        return Ok(Some(Recording::Viewer {
+                            viewer,
+                            fallback: PathBuf::from(name),
+                            layouts: false,
+                        }));
+                    }
+                    Err(e) => {
+                        eprintln!("note: {e}; saving to {name} instead");
+                        PathBuf::from(name)
+                    }
+                },
                 (false, _) => {
                     eprintln!(
                         "note: the Rerun viewer is not on PATH (install it with `pip install rerun-sdk==0.36.3`); \
@@ -282,17 +316,22 @@ impl Recording {
                 }
             },
         };
+        Recording::file(&path).map(Some)
+    }
+
+    /// A recording file at `path`, reserved now.
+    fn file(path: &Path) -> Result<Self, Failure> {
         if path.extension().and_then(|e| e.to_str()) != Some("rrd") {
             return Err(Failure::bad_input(format!(
                 "--save {}: the recording must end in .rrd",
                 path.display()
             )));
         }
-        let (file, _) = AtomicFile::create(&path).doing("reserving the recording file")?;
-        Ok(Some(Recording::File {
+        let (file, _) = AtomicFile::create(path).doing("reserving the recording file")?;
+        Ok(Recording::File {
             file,
             layouts: Vec::new(),
-        }))
+        })
     }
 
     /// Also reserves, beside a recording file `X.rrd`, a layout file for each layout:
@@ -311,7 +350,13 @@ impl Recording {
                     .collect::<Result<Vec<_>, _>>()?;
                 Ok(Recording::File { file, layouts })
             }
-            Recording::Viewer => Ok(Recording::Viewer),
+            Recording::Viewer {
+                viewer, fallback, ..
+            } => Ok(Recording::Viewer {
+                viewer,
+                fallback,
+                layouts: true,
+            }),
         }
     }
 
@@ -324,6 +369,7 @@ impl Recording {
     ) -> Result<Written, Failure> {
         match self {
             Recording::File { file, layouts } => {
+                let start = std::time::Instant::now();
                 write(Sink::File(file.temp_path())).doing("writing the recording")?;
                 for (l, f) in &layouts {
                     layout(*l, f.temp_path()).doing("writing the layout files")?;
@@ -333,11 +379,38 @@ impl Recording {
                     .into_iter()
                     .map(|(l, f)| Ok((l, f.commit().doing("writing the layout files")?)))
                     .collect::<Result<Vec<_>, Failure>>()?;
-                Ok(Written { recording, layouts })
+                Ok(Written {
+                    recording,
+                    layouts,
+                    seconds: start.elapsed().as_secs_f64(),
+                })
             }
-            Recording::Viewer => {
-                write(Sink::Viewer).doing("sending the recording to the viewer")?;
-                Ok(Written::default())
+            Recording::Viewer {
+                viewer,
+                fallback,
+                layouts,
+            } => {
+                let wait = viewer_wait();
+                if viewer.listening_within(wait) {
+                    let start = std::time::Instant::now();
+                    write(Sink::Viewer(viewer)).doing("sending the recording to the viewer")?;
+                    return Ok(Written {
+                        seconds: start.elapsed().as_secs_f64(),
+                        ..Written::default()
+                    });
+                }
+                eprintln!(
+                    "note: the Rerun viewer did not start listening on port {} within {:.0} s \
+                     (it cannot open a window without a working display and graphics driver); \
+                     saving to {} instead: open it with `rerun {}`",
+                    viewer.port(),
+                    wait.as_secs_f64(),
+                    fallback.display(),
+                    fallback.display()
+                );
+                let file = Recording::file(&fallback)?;
+                let file = if layouts { file.with_layouts()? } else { file };
+                file.write(write, layout)
             }
         }
     }

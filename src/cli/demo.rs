@@ -72,7 +72,7 @@ pub fn run(a: DemoArgs) -> CliResult {
     };
     println!(
         "geardyn demo: computed in {computed_s:.1} s, recorded in {:.1} s",
-        start.elapsed().as_secs_f64() - computed_s
+        written.seconds
     );
     for c in CHAPTERS
         .iter()

@@ -171,7 +171,6 @@ pub fn write_recording(
     layout: record::Layout,
 ) -> Result<common::Written, Failure> {
     let magnify = magnify.unwrap_or_else(|| record::auto_magnification(runs));
-    let start = Instant::now();
     let command = common::command_line();
     let about = record::About {
         title,
@@ -191,7 +190,7 @@ pub fn write_recording(
             "\nrecording: {} ({:.1} MB, {:.2} s; displacements ×{magnify} in 3D). Open it with `rerun {}`",
             path.display(),
             common::size_mb(path),
-            start.elapsed().as_secs_f64(),
+            written.seconds,
             path.display()
         ),
         None => println!("\nrecording sent to the Rerun viewer (displacements ×{magnify} in 3D)"),

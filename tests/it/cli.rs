@@ -1032,7 +1032,7 @@ fn without_a_display_the_default_recording_is_saved_not_sent_to_a_viewer() {
     let mark = dir.path().join("rerun-was-started");
     std::fs::write(
         &fake,
-        format!("#!/bin/sh\ntouch '{}'\nexit 1\n", mark.display()),
+        format!("#!/bin/sh\n: > '{}'\nexit 1\n", mark.display()),
     )
     .expect("writes");
     std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).expect("chmod");
@@ -1057,4 +1057,59 @@ fn without_a_display_the_default_recording_is_saved_not_sent_to_a_viewer() {
         "{stderr}"
     );
     assert!(!mark.exists(), "a viewer was spawned");
+}
+
+/// With a display, a viewer that never listens (it could not open its window: no graphics
+/// driver) does not hold the run for ever: after the wait the recording is saved to the
+/// default file, and the note says why. The `rerun` here is a stand-in that leaves a mark and
+/// exits; a watchdog fails the test instead of hanging it.
+#[cfg(unix)]
+#[test]
+fn a_viewer_that_never_listens_gets_the_default_file_instead() {
+    use std::os::unix::fs::PermissionsExt;
+    if std::net::TcpStream::connect(("127.0.0.1", 9876)).is_ok() {
+        eprintln!("skipped: a Rerun viewer already listens on this machine's port 9876");
+        return;
+    }
+    let dir = tempdir();
+    let bin = dir.path().join("bin");
+    std::fs::create_dir(&bin).expect("a folder");
+    let fake = bin.join("rerun");
+    let mark = dir.path().join("rerun-was-started");
+    std::fs::write(
+        &fake,
+        format!("#!/bin/sh\n: > '{}'\nexit 1\n", mark.display()),
+    )
+    .expect("writes");
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).expect("chmod");
+    let mut child = crate::common::cli::command()
+        .args(["simulate", "--design", "ordinary", "--duration", DURATION])
+        .current_dir(dir.path())
+        .env("PATH", &bin)
+        .env("DISPLAY", ":97")
+        .env("GEARDYN_VIEWER_WAIT_S", "1")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the geardyn binary starts");
+    let start = std::time::Instant::now();
+    while child.try_wait().expect("waits").is_none() {
+        if start.elapsed() > std::time::Duration::from_secs(300) {
+            child.kill().ok();
+            panic!("geardyn still waits for a viewer that never listened");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let out = child.wait_with_output().expect("the output");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert_has(&stderr, "the Rerun viewer did not start", "the note");
+    assert_has(&stderr, "geardyn-ordinary.rrd", "the note names the file");
+    assert!(mark.exists(), "the viewer was not even tried: {stderr}");
+    let saved = dir.path().join("geardyn-ordinary.rrd");
+    assert!(saved.is_file(), "{stderr}");
+    assert!(
+        std::fs::metadata(&saved).expect("metadata").len() > 10_000,
+        "the saved recording is empty"
+    );
 }

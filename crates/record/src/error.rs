@@ -12,6 +12,10 @@ pub enum RecordError {
     /// A component column could not be built: a bug.
     #[error("rerun serialisation: {0}")]
     Serialize(#[from] rerun::SerializationError),
+    /// The viewer could not be started (is `rerun` on PATH and executable? `pip install
+    /// rerun-sdk==0.36.3`, or save the recording with `--save FILE.rrd`).
+    #[error("starting the Rerun viewer: {0}")]
+    Spawn(#[from] rerun::SpawnError),
     /// Flushing to the sink failed (disk full, viewer gone).
     #[error("rerun flush: {0}")]
     Flush(#[from] rerun::sink::SinkFlushError),
@@ -28,9 +32,10 @@ pub enum RecordError {
 impl Kinded for RecordError {
     fn kind(&self) -> ErrorKind {
         match self {
-            RecordError::Rerun(_) | RecordError::Flush(_) | RecordError::Layout { .. } => {
-                ErrorKind::Io
-            }
+            RecordError::Rerun(_)
+            | RecordError::Spawn(_)
+            | RecordError::Flush(_)
+            | RecordError::Layout { .. } => ErrorKind::Io,
             RecordError::Serialize(_) => ErrorKind::Internal,
         }
     }

@@ -50,7 +50,7 @@ pub use recording::{write_recording, write_recording_layout};
 pub use run::{Arrangement, MOTION_FRAMES, RecordedRun, auto_magnification};
 pub use runup::{PROMINENT, RecordedRunUp, WATERFALL_RANGE_DB, write_runup};
 pub use series::{signal_fns, signal_paths};
-pub use sink::{APP_ID, Sink};
+pub use sink::{APP_ID, Sink, Viewer};
 pub use stiffness::{PHASE_TIMELINE, write_mesh_stiffness};
 pub use vr::{
     F_HIGH_TIMELINE, RecordedQCurve, RecordedQMap, curve_path, map_path, notes_markdown, viridis,

@@ -1,6 +1,7 @@
 //! Where a recording goes, and the one way a recording stream is opened and closed.
 
 use std::path::Path;
+use std::time::{Duration, Instant};
 
 use rerun::RecordingStream;
 use rerun::blueprint::Blueprint;
@@ -16,8 +17,47 @@ pub enum Sink<'p> {
     /// A file at this path. A program writes to a temporary name and renames the file into
     /// place once the writer has returned, so that a failed recording never leaves a torn one.
     File(&'p Path),
-    /// A viewer spawned from `rerun` on PATH.
-    Viewer,
+    /// A viewer started by [`Viewer::spawn`] (check [`Viewer::listening_within`] first: data
+    /// sent to a port nobody listens on waits there for ever).
+    Viewer(Viewer),
+}
+
+/// A Rerun viewer started for a recording, by the port it listens on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Viewer {
+    port: u16,
+}
+
+impl Viewer {
+    /// Starts `rerun` from PATH without waiting for it (it opens its window while the run
+    /// computes), or finds a viewer already listening on Rerun's port.
+    pub fn spawn() -> Result<Self, RecordError> {
+        let info = rerun::spawn(&rerun::SpawnOptions::default())?;
+        Ok(Self { port: info.port })
+    }
+
+    /// The local port the viewer listens on.
+    pub fn port(&self) -> u16 {
+        self.port
+    }
+
+    /// Whether the viewer accepts connections within `timeout`. A viewer that could not open
+    /// its window (no GPU driver, no display) exits at once, and Rerun's gRPC client would
+    /// then retry the connection for ever while the recording fills its queue: a caller asks
+    /// this before sending, and saves the recording to a file when it says no.
+    pub fn listening_within(&self, timeout: Duration) -> bool {
+        let addr = std::net::SocketAddr::from(([127, 0, 0, 1], self.port));
+        let start = Instant::now();
+        loop {
+            if std::net::TcpStream::connect_timeout(&addr, Duration::from_millis(500)).is_ok() {
+                return true;
+            }
+            if start.elapsed() >= timeout {
+                return false;
+            }
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
 }
 
 /// Opens a recording called `title` with `blueprint`. No wall-clock `log_time` column: the data
@@ -33,7 +73,9 @@ pub(crate) fn open(
         .with_blueprint(blueprint);
     let rec = match sink {
         Sink::File(path) => builder.save(path)?,
-        Sink::Viewer => builder.spawn()?,
+        Sink::Viewer(viewer) => {
+            builder.connect_grpc_opts(format!("rerun+http://127.0.0.1:{}/proxy", viewer.port))?
+        }
     };
     rec.set_log_time_enabled(false);
     Ok(rec)
