@@ -50,6 +50,30 @@ fn texts(chunk: &Chunk, component: &str) -> Vec<String> {
         .collect()
 }
 
+/// Every 3D position of `chunk`'s `Points3D:positions`, row after row.
+fn positions_3d(chunk: &Chunk) -> Vec<[f32; 3]> {
+    use rerun::external::arrow::datatypes::Float32Type;
+    let Some((list, _)) = chunk
+        .components()
+        .list_arrays()
+        .zip(chunk.components_identifiers())
+        .find(|(_, id)| id.as_str() == "Points3D:positions")
+    else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    for i in (0..list.len()).filter(|i| !list.is_null(*i)) {
+        let cell = list.value(i);
+        let points = cell.as_fixed_size_list();
+        for k in 0..points.len() {
+            let p = points.value(k);
+            let v = p.as_primitive::<Float32Type>();
+            out.push([v.value(0), v.value(1), v.value(2)]);
+        }
+    }
+    out
+}
+
 #[test]
 fn the_demo_recording_holds_every_chapter_on_one_story_timeline() {
     let dir = tempfile::tempdir().expect("temp dir");
@@ -164,8 +188,43 @@ fn the_demo_recording_holds_every_chapter_on_one_story_timeline() {
         let line = format!("/chart/ch{n}/0/line0");
         assert!(rec.temporal_rows(&line) >= 1, "{line}");
     }
-    assert!(rec.temporal_rows("/lanes/ch3/contact_state/mesh1") >= 3);
-    assert!(rec.temporal_rows("/lanes/ch3/contact_state/bearing1") >= 3);
+    // Chapter 1 draws the parts' masses as bars, one set per design.
+    for k in 0..2 {
+        let bars = format!("/chart/ch1/bars/series{k}");
+        assert!(
+            rec.chunks_of(&bars)
+                .any(|c| has_component(c, "Boxes2D:half_sizes")),
+            "{bars}"
+        );
+    }
+    // The chapters' lane: each chapter's state from its start, so the state view always
+    // shows where the story is.
+    let chapters: Vec<String> = rec
+        .chunks_of("/lanes/chapters")
+        .flat_map(|c| texts(c, "StateChange:state"))
+        .collect();
+    let numbers: Vec<String> = CHAPTERS.iter().map(|c| c.number.to_string()).collect();
+    assert_eq!(chapters, numbers);
+    // Chapter 1's material labels stand in one column per machine, a label height apart
+    // (placed on their parts they covered each other).
+    for d in ["ordinary", "lightweight"] {
+        let mut at: Vec<[f32; 3]> = rec
+            .chunks_of(&format!("/scene/ch1/{d}/labels"))
+            .flat_map(positions_3d)
+            .collect();
+        assert_eq!(at.len(), 6, "{d}: {at:?}");
+        assert!(
+            at.iter().all(|p| p[0] == at[0][0]),
+            "{d}: one column {at:?}"
+        );
+        at.sort_by(|a, b| a[2].total_cmp(&b[2]));
+        assert!(
+            at.windows(2).all(|w| w[1][2] - w[0][2] > 0.05),
+            "{d}: labels closer than 5 cm {at:?}"
+        );
+    }
+    assert!(rec.temporal_rows("/lanes/start-up/contact_state/mesh1") >= 3);
+    assert!(rec.temporal_rows("/lanes/start-up/contact_state/bearing1") >= 3);
     // Chapter 6: both designs' box.
     for d in ["ordinary", "lightweight"] {
         assert!(rec.temporal_rows(&format!("/plots/ch6/{d}/x5")) > 100);

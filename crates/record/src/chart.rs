@@ -134,6 +134,31 @@ impl Chart {
         x_title: &str,
         y_title: &str,
     ) -> Result<(), RecordError> {
+        self.log_frame(rec, at, path, None, x_title, y_title)
+    }
+
+    /// Draws the frame, the y ticks and titles of a bar chart whose x range [0, n] holds `n`
+    /// categories, each named under its unit-wide slot.
+    pub fn log_category_axes(
+        &self,
+        rec: &RecordingStream,
+        at: At<'_>,
+        path: &str,
+        categories: &[&str],
+        y_title: &str,
+    ) -> Result<(), RecordError> {
+        self.log_frame(rec, at, path, Some(categories), "", y_title)
+    }
+
+    fn log_frame(
+        &self,
+        rec: &RecordingStream,
+        at: At<'_>,
+        path: &str,
+        categories: Option<&[&str]>,
+        x_title: &str,
+        y_title: &str,
+    ) -> Result<(), RecordError> {
         let (l, t, w, h) = (self.left_px, self.top_px, self.width_px, self.height_px);
         let frame = vec![[l, t], [l + w, t], [l + w, t + h], [l, t + h], [l, t]];
         let mut strips = vec![frame];
@@ -149,11 +174,22 @@ impl Chart {
             .get(1)
             .zip(x_ticks.first())
             .map_or(1.0, |(b, a)| b - a);
-        for v in x_ticks {
-            let [px, _] = self.at(v, y_bottom);
-            strips.push(vec![[px, t + h], [px, t + h + 6.0]]);
-            label_pos.push([px, t + h + 16.0]);
-            labels.push(tick_label(v, x_step));
+        match categories {
+            None => {
+                for v in x_ticks {
+                    let [px, _] = self.at(v, y_bottom);
+                    strips.push(vec![[px, t + h], [px, t + h + 6.0]]);
+                    label_pos.push([px, t + h + 16.0]);
+                    labels.push(tick_label(v, x_step));
+                }
+            }
+            Some(names) => {
+                for (i, name) in names.iter().enumerate() {
+                    let [px, _] = self.at(i as f64 + 0.5, y_bottom);
+                    label_pos.push([px, t + h + 16.0]);
+                    labels.push((*name).to_string());
+                }
+            }
         }
         let y_ticks: Vec<(f64, String)> = if self.y_log {
             (self.y[0] as i64..=self.y[1] as i64)
@@ -173,8 +209,10 @@ impl Chart {
             label_pos.push([l - 40.0, py]);
             labels.push(label);
         }
-        label_pos.push([l + 0.5 * w, t + h + 40.0]);
-        labels.push(x_title.to_string());
+        if !x_title.is_empty() {
+            label_pos.push([l + 0.5 * w, t + h + 40.0]);
+            labels.push(x_title.to_string());
+        }
         label_pos.push([l + 0.25 * w, t - 16.0]);
         labels.push(y_title.to_string());
         let [r, g, b] = AXIS_COLOR;

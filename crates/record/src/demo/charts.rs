@@ -187,3 +187,89 @@ fn x_at(line: &PlotLine, t: f64) -> Option<f64> {
     let f = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
     Some(line.x[k - 1] + f * (line.x[k] - line.x[k - 1]))
 }
+
+/// Bars of several series side by side in each category: (name, colour, one value per
+/// category).
+pub(super) type BarSeries<'a> = (&'a str, [u8; 3], Vec<f64>);
+
+/// Draws a bar chart on `chapter`'s canvas from its start (a chapter without time series: the
+/// first one's masses): the categories along x, each series' bar with its value above it, and
+/// a legend.
+pub(super) fn log_bar_chart(
+    rec: &RecordingStream,
+    chapter: &Chapter,
+    title: &str,
+    categories: &[&str],
+    series: &[BarSeries<'_>],
+) -> Result<(), RecordError> {
+    let top = series
+        .iter()
+        .flat_map(|(_, _, v)| v.iter().copied())
+        .filter(|v| v.is_finite())
+        .fold(0.0_f64, f64::max);
+    if top <= 0.0 || categories.is_empty() {
+        return Ok(());
+    }
+    let never = |t: f64| t;
+    let at = At::From {
+        timeline: STORY_TIMELINE,
+        start_s: chapter.start_s,
+        time_of: &never,
+    };
+    let chart = Chart::new(
+        WIDTH_PX,
+        0.6 * AREA_PX,
+        [0.0, categories.len() as f64],
+        [0.0, 1.18 * top],
+    )
+    .with_top(60.0);
+    let root = format!("{}/bars", chart_root(chapter));
+    chart.log_category_axes(rec, at, &root, categories, title)?;
+    let width = 0.8 / series.len() as f64;
+    for (k, (name, [r, g, b], values)) in series.iter().enumerate() {
+        let color = rerun::Color::from_rgb(*r, *g, *b);
+        let mut mins = Vec::new();
+        let mut sizes = Vec::new();
+        let mut tops = Vec::new();
+        let mut texts = Vec::new();
+        for (i, v) in values.iter().enumerate().take(categories.len()) {
+            let x0 = i as f64 + 0.1 + k as f64 * width;
+            let [left, top_px] = chart.at(x0, *v);
+            let [right, bottom] = chart.at(x0 + width, 0.0);
+            mins.push([left, top_px]);
+            sizes.push([right - left, bottom - top_px]);
+            tops.push([0.5 * (left + right), top_px - 24.0]);
+            texts.push(format!("{v:.1}"));
+        }
+        at.log(
+            rec,
+            format!("{root}/series{k}"),
+            &rerun::Boxes2D::from_mins_and_sizes(mins, sizes)
+                .with_colors([color])
+                .with_radii([rerun::Radius::new_ui_points(1.0)]),
+        )?;
+        at.log(
+            rec,
+            format!("{root}/series{k}/values"),
+            &rerun::Points2D::new(tops)
+                .with_radii([rerun::Radius::new_ui_points(0.01)])
+                .with_colors([color])
+                .with_labels(texts)
+                .with_show_labels(true),
+        )?;
+        let legend = [
+            chart.left_px + 60.0,
+            chart.top_px + 36.0 + 0.6 * crate::chart::LEGEND_STEP_PX * k as f32,
+        ];
+        at.log(
+            rec,
+            format!("{root}/series{k}/legend"),
+            &rerun::Points2D::new([legend])
+                .with_radii([rerun::Radius::new_ui_points(3.0)])
+                .with_colors([color])
+                .with_labels([*name])
+                .with_show_labels(true),
+        )?;
+    }
+    Ok(())
+}

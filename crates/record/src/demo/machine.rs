@@ -120,7 +120,7 @@ fn log_machine(
     root_from_machine_m: [f64; 3],
     ratio: [f64; 4],
 ) -> Result<(), RecordError> {
-    place(rec, chapter, root, name, machine, root_from_machine_m, 0.2)?;
+    place(rec, chapter, root, name, machine, root_from_machine_m, 0.3)?;
     let frames = (chapter.length_s * FPS) as usize + 1;
     let fractions: Vec<f64> = (0..frames)
         .map(|i| i as f64 / (frames - 1) as f64)
@@ -159,14 +159,18 @@ fn log_machine(
                 .columns_of_unit_batches()?,
         )?;
     }
-    log_labels(rec, root, machine, &fractions, &times)
+    log_labels(rec, root, machine, -1.0, &fractions, &times)
 }
 
-/// One label per material, on its largest part, following the explosion; and the design name.
+/// One label per material, on its largest part: the labels stand in a column beside the
+/// machine, on its outer side (`side` -1 left, +1 right), each joined to its part by a leader
+/// line that follows the explosion. Placed on the parts themselves the labels covered each
+/// other (rim, web and shaft are a few centimetres apart).
 fn log_labels(
     rec: &RecordingStream,
     root: &str,
     machine: &Machine,
+    side: f64,
     fractions: &[f64],
     times: &[f64],
 ) -> Result<(), RecordError> {
@@ -195,38 +199,71 @@ fn log_labels(
         .into_iter()
         .filter_map(|(what, p)| p.map(|p| (p, format!("{what}: {}", p.material.display_name()))))
         .collect();
-    let positions = fractions.iter().flat_map(|f| {
-        let e = explode(*f);
+    let anchor_at = |p: &Part, e: f64| {
         let lift = body_lift_m(e);
-        chosen.iter().map(move |(p, _)| {
-            let rest = machine.world_from_body_at_rest(p.body);
-            let c = label_anchor_m(p);
-            let o = part_offset_m(p, hc, l.stage_y_m);
-            // Labels sit just above their part's centre, in front of it.
-            f32x3([
-                rest[0] + c[0] + e * o[0],
-                rest[1] + c[1] + e * o[1] - 0.02,
-                rest[2] + c[2] + e * o[2] + lift_of(p.body, &lift) + 0.01,
-            ])
-        })
+        let rest = machine.world_from_body_at_rest(p.body);
+        let c = label_anchor_m(p);
+        let o = part_offset_m(p, hc, l.stage_y_m);
+        [
+            rest[0] + c[0] + e * o[0],
+            rest[1] + c[1] + e * o[1],
+            rest[2] + c[2] + e * o[2] + lift_of(p.body, &lift),
+        ]
+    };
+    // The column: beside the box's outer wall, from the base's height to above the lifted
+    // gears, in the order of the parts' heights at rest so that the leaders do not cross.
+    let (lo, hi) = machine.bounding_box_m();
+    let mut order: Vec<usize> = (0..chosen.len()).collect();
+    order.sort_by(|a, b| {
+        anchor_at(chosen[*a].0, 0.0)[2].total_cmp(&anchor_at(chosen[*b].0, 0.0)[2])
     });
+    let column_x = if side < 0.0 { lo[0] } else { hi[0] } + side * 0.45 * (hi[0] - lo[0]);
+    let (z_lo, z_hi) = (lo[2] - 0.05, hi[2] + body_lift_m(1.0)[0] + 0.06);
+    let n = chosen.len().max(2) as f64;
+    let mut label_at = vec![[0.0; 3]; chosen.len()];
+    for (rank, i) in order.iter().enumerate() {
+        let z = z_lo + (z_hi - z_lo) * rank as f64 / (n - 1.0);
+        label_at[*i] = [column_x, 0.5 * (lo[1] + hi[1]), z];
+    }
     let path = format!("{root}/labels");
-    let labels: Vec<String> = chosen.iter().map(|(_, s)| s.clone()).collect();
     rec.log(
         path.clone(),
-        &rerun::Points3D::update_fields()
-            .with_labels(labels)
+        &rerun::Points3D::new(label_at.iter().map(|p| f32x3(*p)))
+            .with_labels(chosen.iter().map(|(_, s)| s.clone()))
             .with_radii([0.004_f32])
             .with_colors([rerun::Color::from_rgb(255, 255, 255)])
             .with_show_labels(true),
     )?;
-    let n = chosen.len();
+    // The leaders: from each label to its part, elbowed at the box's wall.
+    let wall_x = if side < 0.0 { lo[0] } else { hi[0] } + side * 0.1 * (hi[0] - lo[0]);
+    let n_parts = chosen.len();
+    let strips: Vec<Vec<[f32; 3]>> = fractions
+        .iter()
+        .flat_map(|f| {
+            let e = explode(*f);
+            chosen
+                .iter()
+                .zip(&label_at)
+                .map(|((p, _), at)| {
+                    let a = anchor_at(p, e);
+                    vec![f32x3(*at), f32x3([wall_x, a[1], at[2]]), f32x3(a)]
+                })
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    let leaders = format!("{path}/leaders");
+    rec.log(
+        leaders.clone(),
+        &rerun::LineStrips3D::update_fields()
+            .with_colors([rerun::Color::from_unmultiplied_rgba(255, 255, 255, 140)])
+            .with_radii([rerun::Radius::new_ui_points(0.75)]),
+    )?;
     rec.send_columns(
-        path,
+        leaders,
         story_column(times.iter().copied()),
-        rerun::Points3D::update_fields()
-            .with_positions(positions.collect::<Vec<_>>())
-            .columns(std::iter::repeat_n(n, times.len()))?,
+        rerun::LineStrips3D::update_fields()
+            .with_strips(strips)
+            .columns(std::iter::repeat_n(n_parts, times.len()))?,
     )?;
     Ok(())
 }
@@ -282,6 +319,17 @@ pub(super) fn log(rec: &RecordingStream, chapter: &Chapter, story: &Story<'_>) -
         )?;
     }
     let m = machines.both().map(masses_kg);
+    let colors = designs.map(|p| crate::palette::design_color(p.design.name(), 0));
+    super::charts::log_bar_chart(
+        rec,
+        chapter,
+        "mass of the 3D parts [kg]",
+        &["gears", "shafts", "box", "base"],
+        &[
+            (designs[0].design.name(), colors[0], m[0].to_vec()),
+            (designs[1].design.name(), colors[1], m[1].to_vec()),
+        ],
+    )?;
     let mut md = String::from(
         "Left, the **ordinary** reducer: steel gears in a cast-iron box on a cast-iron base. \
          Right, the **lightweight** one of the paper: every gear keeps its steel rim (the teeth) \

@@ -70,11 +70,31 @@ fn blueprint(layout: Layout, machines: &[(&str, &Machine)]) -> Blueprint {
     let charts: ContainerLike = rerun::blueprint::Spatial2DView::new("This chapter's plots")
         .with_origin("/chart")
         .into();
-    let lanes: ContainerLike = rerun::blueprint::StateTimelineView::new(
-        "Contact states in chapter 3 (green loaded side, orange apart, red other side)",
-    )
-    .with_contents([format!("+ {}/**", startup::LANES_ROOT)])
-    .into();
+    // The viewer orders lanes by name, which puts the bearings before the meshes: the
+    // standard and teacher layouts' small lane view shows the meshes only (the bearings'
+    // states colour their parts in 3D, and shaft 1's is charted); the engineer's shows all.
+    let lanes = |bearings: bool| -> ContainerLike {
+        let mut contents = vec![format!("+ {STORY_LANE}")];
+        if bearings {
+            contents.push(format!("+ {}/**", startup::LANES_ROOT));
+        } else {
+            contents.extend([0, 1].map(|e| {
+                format!(
+                    "+ {}",
+                    crate::contact::state_lane_path(startup::LANES_ROOT, e)
+                )
+            }));
+        }
+        rerun::blueprint::StateTimelineView::new(if bearings {
+            "The story's chapters; in chapter 3 the contact states (green loaded side, orange \
+             apart, red other side)"
+        } else {
+            "The story's chapters; in chapter 3 the meshes' contact states (green drive flanks, \
+             orange apart, red back flanks)"
+        })
+        .with_contents(contents)
+        .into()
+    };
     let playing = TimePanel::new()
         .with_timeline(STORY_TIMELINE)
         .with_playback_speed(1.0)
@@ -84,12 +104,12 @@ fn blueprint(layout: Layout, machines: &[(&str, &Machine)]) -> Blueprint {
             Horizontal::new([
                 Vertical::new([
                     scene,
-                    lanes,
+                    lanes(false),
                     Horizontal::new([text, closeup])
                         .with_column_shares([1.6, 1.0])
                         .into(),
                 ])
-                .with_row_shares([3.0, 0.9, 2.0])
+                .with_row_shares([3.0, 1.3, 1.9])
                 .into(),
                 charts,
             ])
@@ -120,7 +140,7 @@ fn blueprint(layout: Layout, machines: &[(&str, &Machine)]) -> Blueprint {
                 .collect();
             Blueprint::new(
                 Horizontal::new([
-                    Vertical::new([scene, lanes, text])
+                    Vertical::new([scene, lanes(true), text])
                         .with_row_shares([2.0, 0.8, 1.6])
                         .into(),
                     Grid::new(series).with_grid_columns(2).into(),
@@ -174,6 +194,48 @@ fn log_chapter_text(
     }
     rec.set_duration_secs(STORY_TIMELINE, chapter.start_s);
     rec.log(CHAPTER_TEXT, &rerun::TextDocument::from_markdown(md))?;
+    Ok(())
+}
+
+/// The lane of the story's chapters in the state view: where the story is, and what comes.
+const STORY_LANE: &str = "/lanes/chapters";
+
+/// Muted colours of the chapters' segments on the story lane (the contact lanes' greens,
+/// oranges and reds stay theirs).
+const CHAPTER_RGB: [[u8; 3]; 7] = [
+    [96, 110, 140],
+    [80, 120, 150],
+    [110, 100, 150],
+    [90, 130, 130],
+    [130, 110, 140],
+    [100, 120, 110],
+    [120, 120, 150],
+];
+
+/// The story lane's states (one per chapter, labelled with its title), logged once.
+fn log_story_lane_states(rec: &RecordingStream) -> Result<(), RecordError> {
+    let values: Vec<String> = CHAPTERS.iter().map(|c| c.number.to_string()).collect();
+    let labels: Vec<String> = CHAPTERS
+        .iter()
+        .map(|c| format!("{} · {}", c.number, c.title))
+        .collect();
+    rec.log_static(
+        STORY_LANE,
+        &rerun::StateConfiguration::new()
+            .with_values(values)
+            .with_labels(labels)
+            .with_colors(CHAPTER_RGB.map(|[r, g, b]| rerun::Color::from_rgb(r, g, b))),
+    )?;
+    Ok(())
+}
+
+/// The story lane enters `chapter` at its start.
+fn log_story_lane(rec: &RecordingStream, chapter: &Chapter) -> Result<(), RecordError> {
+    rec.set_duration_secs(STORY_TIMELINE, chapter.start_s);
+    rec.log(
+        STORY_LANE,
+        &rerun::StateChange::new().with_state([chapter.number.to_string()]),
+    )?;
     Ok(())
 }
 
@@ -240,6 +302,7 @@ pub fn write_demo(
     };
     rec.log_static("/", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
     rec.log_static("/scene", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
+    log_story_lane_states(&rec)?;
     for chapter in CHAPTERS
         .iter()
         .filter(|c| only.is_none_or(|n| n == c.number))
@@ -255,6 +318,7 @@ pub fn write_demo(
             _ => real_stiffness::log(&rec, chapter, &story)?,
         };
         log_chapter_text(&rec, chapter, &markdown)?;
+        log_story_lane(&rec, chapter)?;
         charts::log_charts(&rec, chapter, &story.lines.take())?;
         // Logged rows (meshes, styles, the text) wait in the batcher while columns go straight
         // out; flushing here keeps the file in chapter order, so a viewer that plays while it

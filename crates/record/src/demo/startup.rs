@@ -11,7 +11,7 @@ use geardyn_core::model::{Contact, Response};
 use geardyn_geometry::Body;
 
 /// Where the chapter's contact lanes are logged (shown under the 3D view).
-pub(super) const LANES_ROOT: &str = "/lanes/ch3";
+pub(super) const LANES_ROOT: &str = "/lanes/start-up";
 
 /// Vertical displacements are drawn this many times larger (they are microns).
 pub(super) const MAGNIFY: f64 = 200.0;
