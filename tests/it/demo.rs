@@ -224,7 +224,7 @@ fn the_demo_recording_holds_every_chapter_on_one_story_timeline() {
         );
     }
     assert!(rec.temporal_rows("/lanes/start-up/contact_state/mesh1") >= 3);
-    assert!(rec.temporal_rows("/lanes/start-up/contact_state/bearing1") >= 3);
+    assert!(rec.temporal_rows("/lanes/start-up/contact_state/shaft1_bearing") >= 3);
     // Chapter 6: both designs' box.
     for d in ["ordinary", "lightweight"] {
         assert!(rec.temporal_rows(&format!("/plots/ch6/{d}/x5")) > 100);

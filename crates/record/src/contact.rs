@@ -5,7 +5,7 @@
 use rerun::{RecordingStream, TimeColumn};
 
 use crate::RecordError;
-use geardyn_core::model::{Contact, ELEMENT_NAMES};
+use geardyn_core::model::Contact;
 
 /// Green: in contact on the side that carries the load.
 pub(crate) const LOADED_RGB: [u8; 3] = [60, 200, 110];
@@ -67,9 +67,21 @@ fn state_labels(e: usize) -> [&'static str; 3] {
     }
 }
 
-/// The entity of element `e`'s lane under `root`: `{root}/contact_state/{mesh1,...}`.
+/// The names of the five lanes, in [`geardyn_core::model::ELEMENT_NAMES`] order. The viewer orders lanes by name:
+/// the bearings' lanes are named by their shafts so that the meshes' come first (as
+/// `bearing1` they came before the meshes, and a small lane view showed bearings only).
+pub const LANE_NAMES: [&str; 5] = [
+    "mesh1",
+    "mesh2",
+    "shaft1_bearing",
+    "shaft2_bearing",
+    "shaft4_bearing",
+];
+
+/// The entity of element `e`'s lane under `root`: `{root}/contact_state/{mesh1,...}`
+/// ([`LANE_NAMES`]).
 pub fn state_lane_path(root: &str, e: usize) -> String {
-    format!("{root}/contact_state/{}", ELEMENT_NAMES[e])
+    format!("{root}/contact_state/{}", LANE_NAMES[e])
 }
 
 /// The view of a design's five lanes (meshes first), for under its 3D view.

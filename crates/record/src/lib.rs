@@ -36,7 +36,7 @@ pub use analyses::{
     SpectrumRecord, ramp_color, study_case_path, write_box_response, write_study, write_sweep,
 };
 pub use campbell::write_campbell;
-pub use contact::state_lane_path;
+pub use contact::{LANE_NAMES, state_lane_path};
 pub use demo::{CHAPTERS, Chapter, DemoMachines, STORY_TIMELINE, write_demo, write_demo_layout};
 pub use error::RecordError;
 pub use layout::{Layout, copy_without_layout};

@@ -70,31 +70,15 @@ fn blueprint(layout: Layout, machines: &[(&str, &Machine)]) -> Blueprint {
     let charts: ContainerLike = rerun::blueprint::Spatial2DView::new("This chapter's plots")
         .with_origin("/chart")
         .into();
-    // The viewer orders lanes by name, which puts the bearings before the meshes: the
-    // standard and teacher layouts' small lane view shows the meshes only (the bearings'
-    // states colour their parts in 3D, and shaft 1's is charted); the engineer's shows all.
-    let lanes = |bearings: bool| -> ContainerLike {
-        let mut contents = vec![format!("+ {STORY_LANE}")];
-        if bearings {
-            contents.push(format!("+ {}/**", startup::LANES_ROOT));
-        } else {
-            contents.extend([0, 1].map(|e| {
-                format!(
-                    "+ {}",
-                    crate::contact::state_lane_path(startup::LANES_ROOT, e)
-                )
-            }));
-        }
-        rerun::blueprint::StateTimelineView::new(if bearings {
-            "The story's chapters; in chapter 3 the contact states (green loaded side, orange \
-             apart, red other side)"
-        } else {
-            "The story's chapters; in chapter 3 the meshes' contact states (green drive flanks, \
-             orange apart, red back flanks)"
-        })
-        .with_contents(contents)
-        .into()
-    };
+    let lanes: ContainerLike = rerun::blueprint::StateTimelineView::new(
+        "The story's chapters; in chapter 3 the contact states (green loaded side, orange \
+         apart, red other side)",
+    )
+    .with_contents([
+        format!("+ {STORY_LANE}"),
+        format!("+ {}/**", startup::LANES_ROOT),
+    ])
+    .into();
     let playing = TimePanel::new()
         .with_timeline(STORY_TIMELINE)
         .with_playback_speed(1.0)
@@ -104,7 +88,7 @@ fn blueprint(layout: Layout, machines: &[(&str, &Machine)]) -> Blueprint {
             Horizontal::new([
                 Vertical::new([
                     scene,
-                    lanes(false),
+                    lanes,
                     Horizontal::new([text, closeup])
                         .with_column_shares([1.6, 1.0])
                         .into(),
@@ -140,7 +124,7 @@ fn blueprint(layout: Layout, machines: &[(&str, &Machine)]) -> Blueprint {
                 .collect();
             Blueprint::new(
                 Horizontal::new([
-                    Vertical::new([scene, lanes(true), text])
+                    Vertical::new([scene, lanes, text])
                         .with_row_shares([2.0, 0.8, 1.6])
                         .into(),
                     Grid::new(series).with_grid_columns(2).into(),
