@@ -241,15 +241,12 @@ pub enum Recording {
         /// The `.rbl` files beside it.
         layouts: Vec<(Layout, AtomicFile)>,
     },
-    /// A viewer spawned from `rerun` on PATH when the recording was reserved; if it is not
-    /// listening by the time the recording is written, the recording goes to `fallback`.
+    /// A viewer spawned from `rerun` on PATH when the recording is written; if it does not
+    /// listen within [`viewer_wait`], the recording goes to `fallback`, the default file
+    /// reserved with the other outputs before the run (none if it could not be).
     Viewer {
-        /// The viewer.
-        viewer: Viewer,
-        /// The default file, if the viewer did not start.
-        fallback: PathBuf,
-        /// Whether the fallback file gets its layout files beside it.
-        layouts: bool,
+        /// The default file, reserved: a [`Recording::File`].
+        fallback: Option<Box<Recording>>,
     },
 }
 
@@ -257,12 +254,21 @@ pub enum Recording {
 /// instead: `GEARDYN_VIEWER_WAIT_S` seconds, 20 by default (a viewer binds its port within a
 /// second or two of starting; one that cannot open its window never does).
 fn viewer_wait() -> std::time::Duration {
-    let seconds = std::env::var("GEARDYN_VIEWER_WAIT_S")
-        .ok()
-        .and_then(|v| v.parse::<f64>().ok())
-        .filter(|s| s.is_finite() && *s >= 0.0)
-        .unwrap_or(20.0);
-    std::time::Duration::from_secs_f64(seconds.min(3600.0))
+    const DEFAULT_S: f64 = 20.0;
+    let seconds = match std::env::var("GEARDYN_VIEWER_WAIT_S") {
+        Err(_) => DEFAULT_S,
+        Ok(v) => match v.trim().parse::<f64>() {
+            Ok(s) if s.is_finite() && s >= 0.0 => s.min(3600.0),
+            _ => {
+                eprintln!(
+                    "note: GEARDYN_VIEWER_WAIT_S={v} is not a number of seconds >= 0; waiting \
+                     {DEFAULT_S} s for the viewer"
+                );
+                DEFAULT_S
+            }
+        },
+    };
+    std::time::Duration::from_secs_f64(seconds)
 }
 
 /// What a recording wrote.
@@ -277,8 +283,9 @@ pub struct Written {
 }
 
 impl Recording {
-    /// `--save PATH` (checked and reserved now), else a spawned viewer when `rerun` is on PATH,
-    /// else `default_name` (or nothing, when `default_name` is `None`).
+    /// `--save PATH` (checked and reserved now), else a viewer when `rerun` is on PATH and a
+    /// display is there (with `default_name` reserved in case it does not start), else
+    /// `default_name` (or nothing, when `default_name` is `None`).
     pub fn reserve(
         save: &Option<PathBuf>,
         default_name: Option<&str>,
@@ -287,19 +294,13 @@ impl Recording {
             (Some(p), _) => p.clone(),
             (None, None) => return Ok(None),
             (None, Some(name)) => match (rerun_on_path(), display_available()) {
-                (true, true) => match Viewer::spawn() {
-                    Ok(viewer) => {
-                        return Ok(Some(Recording::Viewer {
-                            viewer,
-                            fallback: PathBuf::from(name),
-                            layouts: false,
-                        }));
-                    }
-                    Err(e) => {
-                        eprintln!("note: {e}; saving to {name} instead");
-                        PathBuf::from(name)
-                    }
-                },
+                (true, true) => {
+                    // The default file is claimed now, with the other outputs, so that it
+                    // cannot take another output's path; a folder it cannot be written in
+                    // only loses the fallback.
+                    let fallback = Recording::file(Path::new(name)).ok().map(Box::new);
+                    return Ok(Some(Recording::Viewer { fallback }));
+                }
                 (false, _) => {
                     eprintln!(
                         "note: the Rerun viewer is not on PATH (install it with `pip install rerun-sdk==0.36.3`); \
@@ -350,12 +351,8 @@ impl Recording {
                     .collect::<Result<Vec<_>, _>>()?;
                 Ok(Recording::File { file, layouts })
             }
-            Recording::Viewer {
-                viewer, fallback, ..
-            } => Ok(Recording::Viewer {
-                viewer,
-                fallback,
-                layouts: true,
+            Recording::Viewer { fallback } => Ok(Recording::Viewer {
+                fallback: fallback.and_then(|f| f.with_layouts().ok()).map(Box::new),
             }),
         }
     }
@@ -385,32 +382,37 @@ impl Recording {
                     seconds: start.elapsed().as_secs_f64(),
                 })
             }
-            Recording::Viewer {
-                viewer,
-                fallback,
-                layouts,
-            } => {
+            Recording::Viewer { fallback } => {
                 let wait = viewer_wait();
-                if viewer.listening_within(wait) {
-                    let start = std::time::Instant::now();
-                    write(Sink::Viewer(viewer)).doing("sending the recording to the viewer")?;
-                    return Ok(Written {
-                        seconds: start.elapsed().as_secs_f64(),
-                        ..Written::default()
-                    });
+                let why = match Viewer::spawn() {
+                    Ok(viewer) if viewer.listening_within(wait) => {
+                        let start = std::time::Instant::now();
+                        write(Sink::Viewer(viewer)).doing("sending the recording to the viewer")?;
+                        return Ok(Written {
+                            seconds: start.elapsed().as_secs_f64(),
+                            ..Written::default()
+                        });
+                    }
+                    Ok(viewer) => format!(
+                        "the Rerun viewer did not start listening on port {} within {} s (it \
+                         cannot open a window without a working display and graphics driver)",
+                        viewer.port(),
+                        wait.as_secs_f64()
+                    ),
+                    Err(e) => format!("{e}"),
+                };
+                match fallback {
+                    Some(file) => {
+                        if let Recording::File { file: f, .. } = file.as_ref() {
+                            let path = f.target().display();
+                            eprintln!(
+                                "note: {why}; saving to {path} instead: open it with `rerun {path}`"
+                            );
+                        }
+                        file.write(write, layout)
+                    }
+                    None => Err(Failure::from(RecordError::NoViewer { why })),
                 }
-                eprintln!(
-                    "note: the Rerun viewer did not start listening on port {} within {:.0} s \
-                     (it cannot open a window without a working display and graphics driver); \
-                     saving to {} instead: open it with `rerun {}`",
-                    viewer.port(),
-                    wait.as_secs_f64(),
-                    fallback.display(),
-                    fallback.display()
-                );
-                let file = Recording::file(&fallback)?;
-                let file = if layouts { file.with_layouts()? } else { file };
-                file.write(write, layout)
             }
         }
     }
@@ -431,7 +433,13 @@ pub fn check_full_rate(
     let bytes = points * FULL_RATE_BYTES_PER_POINT;
     let gb = |b: u64| b as f64 / 1e9;
     let memory = geardyn::files::available_memory_bytes();
-    let disk = match recording {
+    let file = match recording {
+        Some(Recording::Viewer {
+            fallback: Some(fallback),
+        }) => Some(fallback.as_ref()),
+        other => other,
+    };
+    let disk = match file {
         Some(Recording::File { file, .. }) => geardyn::files::free_disk_bytes(file.temp_path()),
         _ => None,
     };

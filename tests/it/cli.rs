@@ -1078,7 +1078,8 @@ fn a_viewer_that_never_listens_gets_the_default_file_instead() {
     let mark = dir.path().join("rerun-was-started");
     std::fs::write(
         &fake,
-        format!("#!/bin/sh\n: > '{}'\nexit 1\n", mark.display()),
+        // `echo` and `>>` are the shell's own: the stand-in runs with only its folder on PATH.
+        format!("#!/bin/sh\necho \"$@\" >> '{}'\nexit 1\n", mark.display()),
     )
     .expect("writes");
     std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).expect("chmod");
@@ -1105,11 +1106,21 @@ fn a_viewer_that_never_listens_gets_the_default_file_instead() {
     assert_eq!(out.status.code(), Some(0), "{stderr}");
     assert_has(&stderr, "the Rerun viewer did not start", "the note");
     assert_has(&stderr, "geardyn-ordinary.rrd", "the note names the file");
-    assert!(mark.exists(), "the viewer was not even tried: {stderr}");
+    // Rerun asks the viewer's version first, then starts it on its port.
+    let calls = std::fs::read_to_string(&mark).unwrap_or_default();
+    assert!(
+        calls.lines().any(|l| l.contains("--port")),
+        "the viewer was not started: {calls:?} {stderr}"
+    );
     let saved = dir.path().join("geardyn-ordinary.rrd");
     assert!(saved.is_file(), "{stderr}");
     assert!(
         std::fs::metadata(&saved).expect("metadata").len() > 10_000,
         "the saved recording is empty"
     );
+    // The default file's layouts come with it, as when there is no viewer at all.
+    for layout in ["standard", "teacher", "engineer"] {
+        let rbl = dir.path().join(format!("geardyn-ordinary.{layout}.rbl"));
+        assert!(rbl.is_file(), "{} missing: {stderr}", rbl.display());
+    }
 }

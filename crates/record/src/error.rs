@@ -16,6 +16,16 @@ pub enum RecordError {
     /// rerun-sdk==0.36.3`, or save the recording with `--save FILE.rrd`).
     #[error("starting the Rerun viewer: {0}")]
     Spawn(#[from] rerun::SpawnError),
+    /// The viewer did not start and there is no file to take the recording instead (the
+    /// default file could not be reserved): save it with `--save FILE.rrd` in a writable folder.
+    #[error(
+        "{why}, and the default file could not be reserved here: save the recording with \
+         --save FILE.rrd"
+    )]
+    NoViewer {
+        /// Why the viewer did not take the recording.
+        why: String,
+    },
     /// Flushing to the sink failed (disk full, viewer gone).
     #[error("rerun flush: {0}")]
     Flush(#[from] rerun::sink::SinkFlushError),
@@ -34,6 +44,7 @@ impl Kinded for RecordError {
         match self {
             RecordError::Rerun(_)
             | RecordError::Spawn(_)
+            | RecordError::NoViewer { .. }
             | RecordError::Flush(_)
             | RecordError::Layout { .. } => ErrorKind::Io,
             RecordError::Serialize(_) => ErrorKind::Internal,

@@ -29,8 +29,8 @@ pub struct Viewer {
 }
 
 impl Viewer {
-    /// Starts `rerun` from PATH without waiting for it (it opens its window while the run
-    /// computes), or finds a viewer already listening on Rerun's port.
+    /// Starts `rerun` from PATH without waiting for it, or finds a process already listening
+    /// on Rerun's port (taken for a viewer, as the Rerun SDK does).
     pub fn spawn() -> Result<Self, RecordError> {
         let info = rerun::spawn(&rerun::SpawnOptions::default())?;
         Ok(Self { port: info.port })

@@ -159,21 +159,22 @@ fn log_machine(
                 .columns_of_unit_batches()?,
         )?;
     }
-    log_labels(rec, root, machine, -1.0, &fractions, &times)
+    log_labels(rec, root, machine, &fractions, &times)
 }
 
-/// One label per material, on its largest part: the labels stand in a column beside the
-/// machine, on its outer side (`side` -1 left, +1 right), each joined to its part by a leader
-/// line that follows the explosion. Placed on the parts themselves the labels covered each
-/// other (rim, web and shaft are a few centimetres apart).
+/// One label per material, on its largest part: the labels stand in a column to the left of
+/// the machine (for the right-hand machine, in the gap: on its far side the camera's
+/// perspective crowded them), each joined to its part by a leader line that follows the
+/// explosion. Placed on the parts themselves the labels covered each other (rim, web and
+/// shaft are a few centimetres apart).
 fn log_labels(
     rec: &RecordingStream,
     root: &str,
     machine: &Machine,
-    side: f64,
     fractions: &[f64],
     times: &[f64],
 ) -> Result<(), RecordError> {
+    let side = -1.0;
     let hc = housing_centre_m(machine);
     let l = machine.placement();
     // One label per kind of part the paper's design changes, on the largest such part.

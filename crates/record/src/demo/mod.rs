@@ -39,7 +39,8 @@ use crate::sink::{self, Sink};
 use geardyn_core::analysis::demo::Demo;
 use geardyn_geometry::{Body, Machine};
 
-/// The layout in `layout`. The standard one: the 3D scene with the contact lanes under it, over
+/// The layout in `layout`. The standard one: the 3D scene with the lanes under it (the story's
+/// chapters, and chapter 3's contact states), over
 /// the chapter's text on the left; the current chapter's charts on the right; the time panel
 /// plays the story timeline at 1x. The teacher's: a larger scene and the text, no lanes. The
 /// engineer's: every chapter's series as time series beside the scene, the lanes and the text,
