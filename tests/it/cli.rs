@@ -1017,6 +1017,25 @@ fn full_rate_too_large_is_refused_up_front() {
     assert!(entries(dir.path()).is_empty(), "{:?}", entries(dir.path()));
 }
 
+/// A stand-in `rerun` in `dir/bin` that appends its arguments to the returned mark file and
+/// fails (as a viewer that cannot open its window); `echo` and `>>` are the shell's own, as the
+/// stand-in runs with only its folder on PATH.
+#[cfg(unix)]
+fn stand_in_rerun(dir: &std::path::Path) -> (std::path::PathBuf, std::path::PathBuf) {
+    use std::os::unix::fs::PermissionsExt;
+    let bin = dir.join("bin");
+    std::fs::create_dir(&bin).expect("a folder");
+    let fake = bin.join("rerun");
+    let mark = dir.join("rerun-was-started");
+    std::fs::write(
+        &fake,
+        format!("#!/bin/sh\necho \"$@\" >> '{}'\nexit 1\n", mark.display()),
+    )
+    .expect("writes");
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).expect("chmod");
+    (bin, mark)
+}
+
 /// With `rerun` on PATH but no display (a server, a cluster node), a command without `--save`
 /// saves its default file and says why, instead of spawning a viewer that exits at once and
 /// waiting for it for ever (an 8-case `study` did). The `rerun` here is a stand-in that
@@ -1024,18 +1043,8 @@ fn full_rate_too_large_is_refused_up_front() {
 #[cfg(unix)]
 #[test]
 fn without_a_display_the_default_recording_is_saved_not_sent_to_a_viewer() {
-    use std::os::unix::fs::PermissionsExt;
     let dir = tempdir();
-    let bin = dir.path().join("bin");
-    std::fs::create_dir(&bin).expect("a folder");
-    let fake = bin.join("rerun");
-    let mark = dir.path().join("rerun-was-started");
-    std::fs::write(
-        &fake,
-        format!("#!/bin/sh\n: > '{}'\nexit 1\n", mark.display()),
-    )
-    .expect("writes");
-    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).expect("chmod");
+    let (bin, mark) = stand_in_rerun(dir.path());
     let out = crate::common::cli::command()
         .args(["simulate", "--design", "ordinary", "--duration", DURATION])
         .current_dir(dir.path())
@@ -1066,23 +1075,12 @@ fn without_a_display_the_default_recording_is_saved_not_sent_to_a_viewer() {
 #[cfg(unix)]
 #[test]
 fn a_viewer_that_never_listens_gets_the_default_file_instead() {
-    use std::os::unix::fs::PermissionsExt;
     if std::net::TcpStream::connect(("127.0.0.1", 9876)).is_ok() {
         eprintln!("skipped: a Rerun viewer already listens on this machine's port 9876");
         return;
     }
     let dir = tempdir();
-    let bin = dir.path().join("bin");
-    std::fs::create_dir(&bin).expect("a folder");
-    let fake = bin.join("rerun");
-    let mark = dir.path().join("rerun-was-started");
-    std::fs::write(
-        &fake,
-        // `echo` and `>>` are the shell's own: the stand-in runs with only its folder on PATH.
-        format!("#!/bin/sh\necho \"$@\" >> '{}'\nexit 1\n", mark.display()),
-    )
-    .expect("writes");
-    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).expect("chmod");
+    let (bin, mark) = stand_in_rerun(dir.path());
     let mut child = crate::common::cli::command()
         .args(["simulate", "--design", "ordinary", "--duration", DURATION])
         .current_dir(dir.path())

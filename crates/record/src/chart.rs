@@ -310,16 +310,36 @@ pub(crate) fn log_curve_chart(
             chart.left_px + 0.3 * chart.width_px,
             chart.top_px + 20.0 + LEGEND_STEP_PX * k as f32,
         ];
-        rec.log_static(
+        log_legend_entry(
+            rec,
+            At::Static,
             format!("{root}/{name}/label"),
-            &rerun::Points2D::new([legend])
-                .with_radii([rerun::Radius::new_ui_points(3.0)])
-                .with_colors([rerun::Color::from_rgb(*r, *g, *b)])
-                .with_labels([label.clone()])
-                .with_show_labels(true),
+            legend,
+            [*r, *g, *b],
+            label,
         )?;
     }
     Ok(chart)
+}
+
+/// One line of a chart's legend: a dot of the curve's colour at `at_px`, labelled.
+pub(crate) fn log_legend_entry(
+    rec: &RecordingStream,
+    at: At<'_>,
+    path: String,
+    at_px: [f32; 2],
+    [r, g, b]: [u8; 3],
+    label: &str,
+) -> Result<(), RecordError> {
+    at.log(
+        rec,
+        path,
+        &rerun::Points2D::new([at_px])
+            .with_radii([rerun::Radius::new_ui_points(3.0)])
+            .with_colors([rerun::Color::from_rgb(r, g, b)])
+            .with_labels([label])
+            .with_show_labels(true),
+    )
 }
 
 /// About five round tick values across `range`.

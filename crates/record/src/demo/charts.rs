@@ -7,7 +7,7 @@ use rerun::RecordingStream;
 
 use super::story::{Chapter, PlotLine, STORY_TIMELINE};
 use crate::RecordError;
-use crate::chart::{At, Chart};
+use crate::chart::{At, Chart, log_legend_entry};
 
 /// The charts of each chapter: (chapter, the lines' path under its plot root starts with, title,
 /// y axis title). A chapter's charts stack top to bottom in this order; chapter 5's waterfall
@@ -147,14 +147,13 @@ pub(super) fn log_charts(
                 chart.left_px + 0.35 * chart.width_px,
                 chart.top_px + 16.0 + 0.6 * crate::chart::LEGEND_STEP_PX * k as f32,
             ];
-            at.log(
+            log_legend_entry(
                 rec,
+                at,
                 format!("{root}/line{k}/legend"),
-                &rerun::Points2D::new([legend])
-                    .with_radii([rerun::Radius::new_ui_points(3.0)])
-                    .with_colors([color])
-                    .with_labels([l.name.clone()])
-                    .with_show_labels(true),
+                legend,
+                l.color,
+                &l.name,
             )?;
         }
         // The cursor: where the story is on this chart's x axis.
@@ -261,14 +260,13 @@ pub(super) fn log_bar_chart(
             chart.left_px + 60.0,
             chart.top_px + 36.0 + 0.6 * crate::chart::LEGEND_STEP_PX * k as f32,
         ];
-        at.log(
+        log_legend_entry(
             rec,
+            at,
             format!("{root}/series{k}/legend"),
-            &rerun::Points2D::new([legend])
-                .with_radii([rerun::Radius::new_ui_points(3.0)])
-                .with_colors([color])
-                .with_labels([*name])
-                .with_show_labels(true),
+            legend,
+            [*r, *g, *b],
+            name,
         )?;
     }
     Ok(())
