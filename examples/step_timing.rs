@@ -115,7 +115,7 @@ fn main() -> anyhow::Result<()> {
     report("rigid", &min_ns_per_step(&sys_r, y0.rigid()));
     // Four runs in the lanes of one batched step (`Batch`), per run-step: an ensemble (one
     // model, one shared sweep of the stage terms, four starts) and four Q-map cells (four
-    // interference frequencies: a sweep each).
+    // interference frequencies: one sweep of the gear terms, the interference side by side).
     let ensemble = [&sys_f[0]; 4];
     let cells: Vec<_> = (0..4)
         .map(|i| {

@@ -8,18 +8,61 @@
 //! as that run alone. The runs may differ in every coefficient, stage term and step size; they
 //! share the joint (the state's size).
 
-use super::excitation::PhasorSweep;
+use super::excitation::{Excitation, InterferenceLanes, PhasorSweep};
 use super::fma::{Arith4, Dispatch, FusedStep4, StepPath};
 use super::reduced::{FlexibleJoint, JointStep, Pairs, Reduced, RigidJoint, Scalars, batch_step};
 
-/// The stage terms of four runs: one sweep each, or, when their excitation, start and step
-/// are the same (an ensemble), the first for all four.
+/// The stage terms of four runs: one sweep each; or, when their excitation, start and step
+/// are the same (an ensemble), the first for all four; or, when only their interference differs
+/// (a Q map's cells), the first's gear terms for all four and their interference side by side.
 #[derive(Debug, Clone)]
 pub(crate) struct Sweeps {
-    /// Run i's sweep (all four the same when `shared`).
+    /// Run i's sweep (with [`Sharing::Gear`], the first without its interference and the
+    /// others unused).
     pub(crate) lanes: [PhasorSweep; 4],
-    /// Whether the first sweep serves all four runs.
-    pub(crate) shared: bool,
+    /// What the four runs share.
+    pub(crate) sharing: Sharing,
+}
+
+/// What the stage terms of four runs share.
+#[derive(Debug, Clone)]
+#[expect(
+    clippy::large_enum_variant,
+    reason = "one per batch, read on every step: kept beside the sweeps, not behind a pointer"
+)]
+pub(crate) enum Sharing {
+    /// Nothing: each run's own sweep.
+    None,
+    /// Everything: the first sweep serves all four.
+    All,
+    /// All but the interference: the first sweep's gear terms, and each run's interference.
+    Gear(InterferenceLanes),
+}
+
+impl Sweeps {
+    /// The sweeps of runs `exc[i]` from `tau0[i]` with step `h[i]`.
+    fn new(exc: [&Excitation; 4], tau0: [f64; 4], h: [f64; 4]) -> Self {
+        let first = exc[0];
+        let same_steps = tau0.iter().all(|t| t.to_bits() == tau0[0].to_bits())
+            && h.iter().all(|x| x.to_bits() == h[0].to_bits());
+        let sharing = if !same_steps {
+            Sharing::None
+        } else if exc.iter().all(|e| e.same_bits(first)) {
+            Sharing::All
+        } else if exc
+            .iter()
+            .all(|e| e.interference_on() && e.same_gear_terms(first))
+        {
+            Sharing::Gear(InterferenceLanes::new(exc, tau0[0], h[0]))
+        } else {
+            Sharing::None
+        };
+        let lanes = std::array::from_fn(|i| match (&sharing, i) {
+            (Sharing::Gear(_), 0) => first.without_interference().sweep(tau0[0], h[0]),
+            _ => exc[i].sweep(tau0[i], h[i]),
+        });
+        Self { lanes, sharing }
+    }
 }
 
 /// The coefficients of four runs, lane by lane.
@@ -65,14 +108,7 @@ impl<J> Batch<J> {
             [p.map(|x| x.to_array()[0]), p.map(|x| x.to_array()[1])]
         });
         let scalars = Scalars::gather(coefficients.map(|c| c.1), |s| s);
-        let first = systems[0];
-        let shared = systems.iter().all(|s| s.excitation() == first.excitation())
-            && tau0.iter().all(|t| t.to_bits() == tau0[0].to_bits())
-            && h.iter().all(|x| x.to_bits() == h[0].to_bits());
-        let sweeps = Sweeps {
-            lanes: std::array::from_fn(|i| systems[i].excitation().sweep(tau0[i], h[i])),
-            shared,
-        };
+        let sweeps = Sweeps::new(systems.map(Reduced::excitation), tau0, h);
         Self {
             lanes: Lanes {
                 pairs,
@@ -81,7 +117,7 @@ impl<J> Batch<J> {
             },
             sweeps,
             h,
-            dispatch: first.dispatch(),
+            dispatch: systems[0].dispatch(),
         }
     }
 
@@ -99,13 +135,19 @@ impl<J> Batch<J> {
     /// Whether the four runs share one sweep of the stage terms (their excitation, start and
     /// step are the same).
     pub fn shares_sweep(&self) -> bool {
-        self.sweeps.shared
+        matches!(self.sweeps.sharing, Sharing::All)
+    }
+
+    /// Whether the four runs share one sweep of the gear terms (mesh and bearing stiffness,
+    /// transmission error) and only their interference is their own.
+    pub fn shares_gear_terms(&self) -> bool {
+        !matches!(self.sweeps.sharing, Sharing::None)
     }
 
     /// Run `lane`'s mesh stiffness factors at the steps reached, from its sweep (within 1e-13
     /// of [`super::Excitation::mesh_stiffness_at`]).
     pub fn mesh_stiffness_now(&self, lane: usize) -> [f64; 2] {
-        let sweep = if self.sweeps.shared { 0 } else { lane };
+        let sweep = if self.shares_gear_terms() { 0 } else { lane };
         crate::solver::StageSweep::now(&self.sweeps.lanes[sweep]).k_mesh
     }
 }
@@ -131,7 +173,7 @@ mod tests {
     use super::*;
     use crate::design::{Design, Joint};
     use crate::model::{InitialCondition, Model};
-    use crate::solver::{Integrator, Rk4};
+    use crate::solver::{Integrator, Rk4, StageSweep};
 
     /// Four models of different designs and interference, from different starts.
     fn models(joint: Joint) -> Vec<Model> {
@@ -212,6 +254,84 @@ mod tests {
                 assert!(y[7][0] != y0[0][7] && y[0][3] != y0[3][0]);
             }
         }
+    }
+
+    /// Four Q-map cells (one design, one start and step, four interferences) share one sweep
+    /// of the gear terms and turn their interference side by side; each lane is still, bit for
+    /// bit at every step across several re-seedings, the run of its cell alone. A cell without
+    /// interference among them, or a different step, gives each its own sweep.
+    #[test]
+    fn cells_that_differ_in_interference_share_the_gear_terms_bit_for_bit() {
+        let d = Design::builtin("ordinary").expect("a built-in design");
+        let cell = |i: usize, joint: Joint| {
+            let mut p = d.params().clone();
+            p.interference.low_amplitude_n = 700.0 + 300.0 * i as f64;
+            p.interference.low_frequency_rad_s = 450.0 + 120.0 * i as f64;
+            p.interference.high_amplitude_n = if i == 2 { 0.0 } else { 900.0 };
+            p.interference.high_frequency_rad_s = 7000.0 + 1300.0 * i as f64;
+            Model::new(&p, joint, None)
+        };
+        let models: Vec<_> = (0..4).map(|i| cell(i, Joint::Flexible)).collect();
+        let systems: Vec<_> = models.iter().map(Model::flexible).collect();
+        let group = [&systems[0], &systems[1], &systems[2], &systems[3]];
+        let h = 0.0093;
+        let y0: Vec<[f64; 14]> = models
+            .iter()
+            .map(|m| m.initial_state(InitialCondition::Static).0)
+            .collect();
+        for path in StepPath::ALL.into_iter().filter(|p| p.is_available()) {
+            let mut batch = Batch::new(group, [0.25; 4], [h; 4])
+                .with_step_path(path)
+                .expect("an available path");
+            assert!(batch.shares_gear_terms() && !batch.shares_sweep());
+            let mut rks: Vec<_> = (0..4)
+                .map(|i| {
+                    let single = group[i].clone().with_step_path(path).expect("available");
+                    (single, y0[i])
+                })
+                .collect();
+            let mut rk4s: Vec<_> = rks
+                .iter_mut()
+                .map(|(s, y)| Rk4::new(&*s, 0.25, *y, h))
+                .collect();
+            let mut own: Vec<_> = group
+                .iter()
+                .map(|s| s.excitation().sweep(0.25, h))
+                .collect();
+            let mut y: [[f64; 4]; 14] = std::array::from_fn(|i| [0, 1, 2, 3].map(|r| y0[r][i]));
+            for step in 0..1000 {
+                batch.step(&mut y);
+                for (r, rk) in rk4s.iter_mut().enumerate() {
+                    rk.step();
+                    let lane: [u64; 14] = std::array::from_fn(|i| y[i][r].to_bits());
+                    assert_eq!(
+                        lane,
+                        rk.state().map(f64::to_bits),
+                        "{path:?}, lane {r}, step {step}"
+                    );
+                    own[r].next_step();
+                    assert_eq!(
+                        batch.mesh_stiffness_now(r).map(f64::to_bits),
+                        StageSweep::now(&own[r]).k_mesh.map(f64::to_bits)
+                    );
+                }
+            }
+            // The interference moved the box differently in each lane.
+            assert!(y[5][0] != y[5][1] && y[5][1] != y[5][3]);
+        }
+        let mut p = d.params().clone();
+        p.interference.low_amplitude_n = 0.0;
+        p.interference.high_amplitude_n = 0.0;
+        let off = Model::new(&p, Joint::Flexible, None);
+        let off = off.flexible();
+        let mixed = Batch::new(
+            [&systems[0], &off, &systems[2], &systems[3]],
+            [0.0; 4],
+            [h; 4],
+        );
+        assert!(!mixed.shares_gear_terms());
+        let steps = Batch::new(group, [0.0; 4], [h, h, h * 0.5, h]);
+        assert!(!steps.shares_gear_terms());
     }
 
     /// The rigid joint's lanes, likewise.

@@ -351,6 +351,63 @@ impl Excitation {
         }
     }
 
+    /// The bits of every term but the interference's (its frequencies, phases and
+    /// amplitudes): two excitations with the same bits give the same gear terms, bit for bit.
+    fn gear_bits(&self) -> Vec<u64> {
+        let mut bits: Vec<u64> = Vec::with_capacity(64);
+        let mut put = |xs: &[f64]| bits.extend(xs.iter().map(|x| x.to_bits()));
+        put(&self.omega[..N_GEAR]);
+        put(&self.phase[..N_GEAR]);
+        put(self.mesh_first.as_flattened());
+        put(&self.kappa_mesh);
+        put(&self.mesh_stiffness_bound);
+        put(&self.kappa_b);
+        put(&self.eps_b);
+        put(&self.te_amp);
+        put(&self.te_cos_phi);
+        put(&self.te_sin_phi);
+        if let Some(r) = &self.ramp {
+            put(&[r.hold_tau, r.end_tau, r.rate_per_tau]);
+        }
+        for series in self.higher.iter().flat_map(|h| h.iter()) {
+            series.extend_bits(&mut bits);
+        }
+        bits.push(u64::from(self.ramp.is_some()));
+        bits.push(u64::from(self.higher.is_some()));
+        bits
+    }
+
+    /// Whether `other` has the same terms as this, bit for bit (`==` would take -0.0 for 0.0,
+    /// which can give other bits).
+    pub(crate) fn same_bits(&self, other: &Self) -> bool {
+        let int = |e: &Self| -> Vec<u64> {
+            [&e.omega[N_GEAR..], &e.phase[N_GEAR..], &e.f_int[..]]
+                .concat()
+                .iter()
+                .map(|x| x.to_bits())
+                .collect()
+        };
+        self.same_gear_terms(other) && int(self) == int(other)
+    }
+
+    /// Whether `other` has the same terms as this but for the interference, bit for bit.
+    pub(crate) fn same_gear_terms(&self, other: &Self) -> bool {
+        self.gear_bits() == other.gear_bits()
+    }
+
+    /// Whether the interference force is on (either amplitude nonzero).
+    pub(crate) fn interference_on(&self) -> bool {
+        self.has_interference()
+    }
+
+    /// These terms with the interference off.
+    pub(crate) fn without_interference(&self) -> Self {
+        Self {
+            f_int: [0.0; 2],
+            ..self.clone()
+        }
+    }
+
     /// A generator of the three RK4 stage times of fixed steps h from τ0.
     pub fn sweep(&self, tau0: f64, h: f64) -> PhasorSweep {
         // Rotations by ω h/2: no phase.
@@ -471,6 +528,103 @@ impl PhasorSweep {
         };
         self.ph.int = end;
         [self.exc.interference(&mid), self.exc.interference(&end)]
+    }
+}
+
+/// The interference forces of four runs whose other terms are the same (a Q map's cells,
+/// which differ only in the interference): their phasors side by side, turned together, while
+/// one [`PhasorSweep`] gives the four runs' gear terms. Each run's forces are, bit for bit,
+/// those of its own sweep (the same rotations, products and re-seeding, lane by lane).
+#[derive(Debug, Clone)]
+pub(crate) struct InterferenceLanes {
+    /// The four runs' terms, for re-seeding.
+    exc: Box<[Excitation; 4]>,
+    tau0: f64,
+    h: f64,
+    step: u64,
+    /// cos and sin of frequency k of run r at `[k][r]`, at the end of the last step.
+    c: [[f64; 4]; 2],
+    s: [[f64; 4]; 2],
+    /// The rotation by ω h/2, likewise.
+    rot_c: [[f64; 4]; 2],
+    rot_s: [[f64; 4]; 2],
+    /// The amplitudes f_L, f_H of run r at `[k][r]`.
+    f: [[f64; 4]; 2],
+    /// The force at the start of the next step.
+    start: [f64; 4],
+}
+
+impl InterferenceLanes {
+    /// The forces of fixed steps `h` from `tau0` for the runs of `exc`.
+    pub(crate) fn new(exc: [&Excitation; 4], tau0: f64, h: f64) -> Self {
+        let none = [0.0; N_FREQ];
+        let ph = exc.map(|e| e.int_at(tau0));
+        let rot = exc.map(|e| Phasors::<2>::at(&e.omega[N_GEAR..], &none[N_GEAR..], h / 2.0));
+        let lanes = |p: &[Phasors<2>; 4], cos: bool| -> [[f64; 4]; 2] {
+            std::array::from_fn(|k| {
+                std::array::from_fn(|r| if cos { p[r].c[k] } else { p[r].s[k] })
+            })
+        };
+        Self {
+            tau0,
+            h,
+            step: 0,
+            c: lanes(&ph, true),
+            s: lanes(&ph, false),
+            rot_c: lanes(&rot, true),
+            rot_s: lanes(&rot, false),
+            f: std::array::from_fn(|k| std::array::from_fn(|r| exc[r].f_int[k])),
+            // As the sweep's first stage, `Excitation::at(τ0)`.
+            start: std::array::from_fn(|r| exc[r].interference(&ph[r])),
+            exc: Box::new(exc.map(Excitation::clone)),
+        }
+    }
+
+    /// The four runs' forces at the start, the midpoint and the end of the next step.
+    #[inline(always)]
+    pub(crate) fn next_step(&mut self) -> [[f64; 4]; 3] {
+        let (mc, ms) = self.rotated(&self.c, &self.s);
+        self.step += 1;
+        (self.c, self.s) = self.rotated(&mc, &ms);
+        if self.step.is_multiple_of(RESEED_STEPS) {
+            self.reseed();
+        }
+        let force = |c: &[[f64; 4]; 2]| -> [f64; 4] {
+            std::array::from_fn(|r| self.f[0][r] * c[0][r] + self.f[1][r] * c[1][r])
+        };
+        let mid = force(&mc);
+        let end = force(&self.c);
+        let start = self.start;
+        self.start = end;
+        [start, mid, end]
+    }
+
+    /// Phasors `(c, s)` turned by ω h/2 (as [`Phasors::rotated`], lane by lane).
+    #[inline(always)]
+    fn rotated(&self, c: &[[f64; 4]; 2], s: &[[f64; 4]; 2]) -> ([[f64; 4]; 2], [[f64; 4]; 2]) {
+        let (rc, rs) = (&self.rot_c, &self.rot_s);
+        (
+            std::array::from_fn(|k| {
+                std::array::from_fn(|r| c[k][r] * rc[k][r] - s[k][r] * rs[k][r])
+            }),
+            std::array::from_fn(|k| {
+                std::array::from_fn(|r| s[k][r] * rc[k][r] + c[k][r] * rs[k][r])
+            }),
+        )
+    }
+
+    /// Sets the phasors to the end of step number `self.step`, evaluated exactly.
+    #[cold]
+    #[inline(never)]
+    fn reseed(&mut self) {
+        let tau = self.tau0 + self.step as f64 * self.h;
+        for (r, e) in self.exc.iter().enumerate() {
+            let p = e.int_at(tau);
+            for k in 0..2 {
+                self.c[k][r] = p.c[k];
+                self.s[k][r] = p.s[k];
+            }
+        }
     }
 }
 

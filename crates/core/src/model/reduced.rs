@@ -3,7 +3,7 @@
 //! Flexible joint, 14 states: `[δ̄1, δ̄2, x̄1, x̄2, x̄4, x̄5, x̄6]` then their τ-derivatives.
 //! Rigid joint, 12 states: the same without x̄6 (x6 ≡ x5).
 
-use super::batch::Sweeps;
+use super::batch::{Sharing, Sweeps};
 use super::element::dead_zone;
 use super::excitation::{Excitation, PhasorSweep, Stage};
 use super::fma::{Arith, Arith4, Dispatch, FusedStep, MulAdd, One, StepPath};
@@ -810,17 +810,28 @@ pub(crate) fn batch_step<const N: usize, J: JointStep<N>, A: Arith4>(
     y: &mut [[f64; 4]; N],
 ) {
     let [s0, s1, s2, s3] = &mut sweeps.lanes;
-    let stages: [LaneStage<A>; 3] = if sweeps.shared {
-        let st = s0.next_step();
-        three!(|j| LaneStage::four(a, [&st[j]; 4]))
-    } else {
-        let st = [
-            s0.next_step(),
-            s1.next_step(),
-            s2.next_step(),
-            s3.next_step(),
-        ];
-        three!(|j| LaneStage::four(a, [&st[0][j], &st[1][j], &st[2][j], &st[3][j]]))
+    let stages: [LaneStage<A>; 3] = match &mut sweeps.sharing {
+        Sharing::All => {
+            let st = s0.next_step();
+            three!(|j| LaneStage::four(a, [&st[j]; 4]))
+        }
+        Sharing::Gear(int) => {
+            let st = s0.next_step();
+            let f = int.next_step();
+            three!(|j| LaneStage {
+                f_int: a.load(f[j]),
+                ..LaneStage::four(a, [&st[j]; 4])
+            })
+        }
+        Sharing::None => {
+            let st = [
+                s0.next_step(),
+                s1.next_step(),
+                s2.next_step(),
+                s3.next_step(),
+            ];
+            three!(|j| LaneStage::four(a, [&st[0][j], &st[1][j], &st[2][j], &st[3][j]]))
+        }
     };
     let mut lanes = [a.s(0.0); N];
     for (l, x) in lanes.iter_mut().zip(y.iter()) {

@@ -13,6 +13,12 @@ pub struct StiffnessSeries {
 }
 
 impl StiffnessSeries {
+    /// Appends the bits of this series (its harmonics' count and coefficients) to `bits`.
+    pub(crate) fn extend_bits(&self, bits: &mut Vec<u64>) {
+        bits.push(self.count as u64);
+        bits.extend(self.cos.iter().chain(&self.sin).map(|x| x.to_bits()));
+    }
+
     /// The one-harmonic law 1 + ε cos ψ.
     pub fn law(variation: f64) -> Self {
         let mut cos = [0.0; MAX_HARMONICS];
