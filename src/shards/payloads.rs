@@ -5,8 +5,8 @@
 use geardyn_core::analysis::study::CaseRun;
 use geardyn_core::analysis::sweep::{Direction, PointSeries, SweepCurve, SweepPoint};
 use geardyn_core::analysis::vr::{QCase, QPoint};
-use geardyn_core::engine::{Amplitude, Summary};
-use geardyn_core::model::ReducedState;
+use geardyn_core::engine::{Amplitude, SignalPoints, Summary};
+use geardyn_core::model::Dof;
 
 use super::words::{Reader, Words};
 
@@ -110,29 +110,45 @@ fn read_summary(r: &mut Reader<'_>) -> Option<Summary> {
 }
 
 impl Payload for CaseRun {
-    const MIN_WORDS: usize = 2 + 35 + 5 + 5 + 7 + 2 + 2 + 7 + 1;
+    const MIN_WORDS: usize = 2 + 35 + 5 + 5 + 7 + 2 + 2 + 7 + 1 + Dof::ALL.len();
 
     fn write(&self, w: &mut Words) {
         write_summary(w, &self.summary);
         w.f64_array(&self.startup_peak_to_peak_m);
-        w.usize(self.sample_states.len());
-        for (tau, state) in &self.sample_states {
-            w.f64(*tau);
-            w.f64_array(&state.0);
+        w.usize(self.series.len());
+        for points in &self.series {
+            w.usize(points.len());
+            for list in [&points.t_s, &points.tau, &points.values] {
+                for x in list {
+                    w.f64(*x);
+                }
+            }
         }
     }
 
     fn read(r: &mut Reader<'_>) -> Option<Self> {
         let summary = read_summary(r)?;
         let startup_peak_to_peak_m = r.f64_array()?;
-        let n = r.len(15)?;
-        let sample_states = (0..n)
-            .map(|_| Some((r.f64()?, ReducedState(r.f64_array()?))))
+        // One envelope per coordinate: a case written otherwise is not one of this version.
+        if r.usize()? != Dof::ALL.len() {
+            return None;
+        }
+        let series = Dof::ALL
+            .iter()
+            .map(|_| {
+                let n = r.len(3)?;
+                let mut list = || (0..n).map(|_| r.f64()).collect::<Option<Vec<f64>>>();
+                Some(SignalPoints {
+                    t_s: list()?,
+                    tau: list()?,
+                    values: list()?,
+                })
+            })
             .collect::<Option<Vec<_>>>()?;
         Some(CaseRun {
             summary,
             startup_peak_to_peak_m,
-            sample_states,
+            series,
         })
     }
 }

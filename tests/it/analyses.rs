@@ -74,6 +74,44 @@ fn spectrum_of_a_sinusoid_peaks_at_its_frequency_with_its_amplitude() {
     assert!(a2 < 0.9 * amp, "leakage off-bin: {a2} vs {amp}");
 }
 
+/// The streamed projection about the mean (what `box-response` computes while the run goes,
+/// keeping no samples) is the projection of the centred samples, for a signal whose offset is
+/// a thousand times its oscillation (the box under gravity) and a window that is not whole
+/// periods of the other component; with whole periods it recovers the amplitude and phase.
+#[test]
+fn streamed_projection_about_the_mean_is_the_centred_projection() {
+    use geardyn::analysis::spectrum::FourierProjection;
+    let (dt, w1, w2) = (1.0 / 48_000.0, std::f64::consts::TAU * 120.0, 2.0 * 1234.5);
+    let x: Vec<f64> = (0..4800)
+        .map(|k| {
+            let t = 0.013 + k as f64 * dt;
+            -3.0e-3 + 2.0e-6 * (w1 * t - 0.7).cos() + 4.0e-7 * (w2 * t).sin()
+        })
+        .collect();
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    let centred: Vec<f64> = x.iter().map(|v| v - mean).collect();
+    for w in [w1, w2] {
+        let (a_ref, psi_ref) = fourier_component(&centred, 0.013, dt, w);
+        let mut p = FourierProjection::new(0.013, dt, w);
+        for v in &x {
+            p.push(v - x[0]);
+        }
+        let (a, psi) = p.amplitude_phase_about_mean();
+        assert!(
+            (a - a_ref).abs() <= 1e-9 * a_ref && (psi - psi_ref).abs() <= 1e-9,
+            "ω {w}: ({a:e}, {psi}) vs ({a_ref:e}, {psi_ref})"
+        );
+    }
+    // 120 Hz spans 12 whole periods of the 0.1 s window: its amplitude and phase come back.
+    let mut p = FourierProjection::new(0.013, dt, w1);
+    x.iter().for_each(|v| p.push(v - x[0]));
+    let (a, psi) = p.amplitude_phase_about_mean();
+    let psi_want = 0.7_f64;
+    // (the other component, off whole periods, leaks a few parts in a thousand).
+    assert!((a / 2.0e-6 - 1.0).abs() < 1e-2, "amplitude {a:e}");
+    assert!((psi - psi_want).abs() < 1e-2, "phase {psi}");
+}
+
 // ---------------------------------------------------------------- sweeps
 
 fn sweep_of(
@@ -393,6 +431,41 @@ fn has(all: &[String], entity: &str) {
         "{entity} missing; have {:?}",
         &all[..all.len().min(40)]
     );
+}
+
+/// A study's legend names what tells its cases apart, not what they share.
+#[test]
+fn study_labels_name_what_differs() {
+    let v = Variation {
+        key: "ground.damping_n_s_per_m".into(),
+        values: vec![7071.0, 884.0],
+    };
+    let cases =
+        study_cases(&[ordinary()], &[Joint::Flexible, Joint::Rigid], Some(&v)).expect("cases");
+    let all: Vec<_> = cases.iter().collect();
+    let labels: Vec<String> = cases.iter().map(|c| c.short_label(&all)).collect();
+    assert_eq!(
+        labels,
+        [
+            "flexible damping_n_s_per_m=7071",
+            "flexible damping_n_s_per_m=884",
+            "rigid damping_n_s_per_m=7071",
+            "rigid damping_n_s_per_m=884",
+        ]
+    );
+    let one = &cases[..1];
+    assert_eq!(one[0].short_label(&[&one[0]]), one[0].label());
+    let designs = study_cases(
+        &[
+            ordinary(),
+            Design::builtin("lightweight").expect("built-in"),
+        ],
+        &[Joint::Rigid],
+        None,
+    )
+    .expect("cases");
+    let all: Vec<_> = designs.iter().collect();
+    assert_eq!(designs[1].short_label(&all), "lightweight");
 }
 
 #[test]

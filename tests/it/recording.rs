@@ -501,6 +501,107 @@ fn series_keep_every_extremum_of_the_full_rate_signal() {
     }
 }
 
+/// A study plots each case's displacements as their min/max envelope, so that its recording
+/// and memory stay the same size however long it runs: in each bucket of consecutive outputs
+/// (at least the series stride, at most `MAX_PLOT_BUCKETS` buckets) the smallest and largest
+/// value at their own time, in time order, bit for bit those of the case's run alone at every
+/// output. The recording the CLI writes holds exactly those points.
+#[test]
+fn study_series_are_the_envelope_of_every_output() {
+    use geardyn::analysis::study::{MAX_PLOT_BUCKETS, Variation, run_study, study_cases};
+    use geardyn::design::Joint;
+    use geardyn::engine::{Horizon, Output};
+    use geardyn::geometry::PartMasses;
+    use geardyn::model::Dof;
+    use std::ops::ControlFlow;
+    use std::sync::atomic::AtomicBool;
+
+    let values = ["7071", "884"];
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let rrd = dir.path().join("study.rrd");
+    geardyn_ok(&[
+        "study",
+        "--design",
+        "ordinary",
+        "--vary",
+        &format!("ground.damping_n_s_per_m={}", values.join(",")),
+        "--joint",
+        "flexible",
+        "--duration",
+        "0.05",
+        "--save",
+        path_str(&rrd),
+    ]);
+    let raw = RawFile::read(&rrd);
+    let variation = Variation {
+        key: "ground.damping_n_s_per_m".into(),
+        values: vec![7071.0, 884.0],
+    };
+    let design = Design::builtin("ordinary").expect("built-in");
+    let cases = study_cases(&[design], &[Joint::Flexible], Some(&variation)).expect("cases");
+    let options = SimOptions {
+        horizon: Horizon::Seconds(0.05),
+        ..SimOptions::default()
+    };
+    let results = run_study(&cases, options, &PartMasses::BUILD, &AtomicBool::new(false))
+        .expect("the study runs");
+    for (r, value) in results.iter().zip(values) {
+        let sim = &r.simulation;
+        let bucket = sim
+            .series_stride()
+            .max(sim.output_count().div_ceil(MAX_PLOT_BUCKETS));
+        assert!(
+            bucket > sim.series_stride(),
+            "the run must be long enough for the bucket cap to bind"
+        );
+        let mut every: Vec<(f64, f64, [f64; 7])> = Vec::new();
+        sim.run(&mut |o: &Output<'_>| {
+            every.push((o.t_s(), o.tau, o.displacements_m()));
+            ControlFlow::Continue(())
+        })
+        .expect("the case runs alone");
+        for dof in Dof::ALL {
+            let k = dof.index();
+            let mut want: Vec<(f64, f64, f64)> = Vec::new();
+            for chunk in every.chunks(bucket) {
+                // The first occurrence of the minimum and of the maximum.
+                let (mut lo, mut hi) = (0, 0);
+                for (i, o) in chunk.iter().enumerate() {
+                    if o.2[k] < chunk[lo].2[k] {
+                        lo = i;
+                    }
+                    if o.2[k] > chunk[hi].2[k] {
+                        hi = i;
+                    }
+                }
+                let point = |i: usize| (chunk[i].0, chunk[i].1, chunk[i].2[k]);
+                want.push(point(lo.min(hi)));
+                if lo != hi {
+                    want.push(point(lo.max(hi)));
+                }
+            }
+            let got = r.series_of(dof);
+            let got: Vec<(f64, f64, f64)> = (0..got.len())
+                .map(|i| (got.t_s[i], got.tau[i], got.values[i]))
+                .collect();
+            let bits = |v: &[(f64, f64, f64)]| -> Vec<[u64; 3]> {
+                v.iter()
+                    .map(|p| [p.0.to_bits(), p.1.to_bits(), p.2.to_bits()])
+                    .collect()
+            };
+            assert_eq!(bits(&got), bits(&want), "{value} {dof}: the envelope");
+            assert!(got.len() <= 2 * MAX_PLOT_BUCKETS && got.len() < every.len() / 4);
+            let entity = format!("/study/ordinary/flexible/ground.damping_n_s_per_m/{value}/{dof}");
+            let recorded = raw_series(raw.recording(), &entity);
+            let expected: Vec<(i64, i64, u64)> = got
+                .iter()
+                .map(|p| (nanos(p.0), nanos(p.1), p.2.to_bits()))
+                .collect();
+            assert_eq!(recorded, expected, "{entity}: the recorded points");
+        }
+    }
+}
+
 /// `--full-rate` keeps every output of every series (the envelope with one output a bucket).
 #[test]
 fn full_rate_keeps_every_output() {

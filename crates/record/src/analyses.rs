@@ -81,23 +81,22 @@ pub fn write_study(
     let root =
         Horizontal::new([Grid::new(views).into(), notes_view()]).with_column_shares([3.0, 1.0]);
     let rec = sink::open(sink, title, panels(Blueprint::new(root), "sim_time"))?;
+    let cases: Vec<_> = results.iter().map(|r| &r.case).collect();
     for (i, r) in results.iter().enumerate() {
         let root = study_case_path(r);
         let color = ramp_color(i, results.len());
-        let times = || {
-            [
-                TimeColumn::new_duration_secs("sim_time", r.samples.iter().map(|s| s.t_s)),
-                TimeColumn::new_duration_secs("tau", r.samples.iter().map(|s| s.tau)),
-            ]
-        };
+        let label = r.case.short_label(&cases);
         for dof in Dof::ALL {
             let path = format!("{root}/{dof}");
-            style(&rec, &path, &format!("{dof}: {}", r.case.label()), color)?;
+            let points = r.series_of(dof);
+            style(&rec, &path, &label, color)?;
             rec.send_columns(
                 path,
-                times(),
-                rerun::Scalars::new(r.samples.iter().map(|s| s.displacement_m(dof)))
-                    .columns_of_unit_batches()?,
+                [
+                    TimeColumn::new_duration_secs("sim_time", points.t_s.iter().copied()),
+                    TimeColumn::new_duration_secs("tau", points.tau.iter().copied()),
+                ],
+                rerun::Scalars::new(points.values.iter().copied()).columns_of_unit_batches()?,
             )?;
         }
     }

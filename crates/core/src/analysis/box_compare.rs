@@ -15,7 +15,7 @@
 use std::ops::ControlFlow;
 
 use super::BoxResponse;
-use super::spectrum::fourier_component;
+use super::spectrum::FourierProjection;
 use crate::design::Joint;
 use crate::engine::{Output, Simulation, SimulationError};
 use crate::error::OptionField;
@@ -151,39 +151,62 @@ pub fn compare_box_response(
     let model = sim.model();
     let b = model.physical.length_scale_m();
     let wn = model.physical.omega_n_rad_s();
-    let mut x5 = Vec::with_capacity(sim.output_count());
-    let mut v0 = 0.0;
+    let dt_s = sim.options().dt_tau * sim.options().every as f64 / wn;
+    let outputs = sim.output_count();
+    let t_end = (outputs.saturating_sub(1)) as f64 * dt_s;
+    let window_start_s = 0.5 * t_end;
+    // Each component is projected over the largest whole number of its periods in the steady
+    // window, ending at the end: known before the run, so the outputs stream through the
+    // projections and a run of any length keeps only the plotted samples.
+    let harmonics = analytic_box(model, mass, 0.0, 0.0).harmonics;
+    let windows: Vec<(usize, usize)> = harmonics
+        .iter()
+        .map(|&(_, w)| {
+            let period = std::f64::consts::TAU / w;
+            let periods = ((t_end - window_start_s) / period).floor() as usize;
+            let n = ((periods as f64 * period) / dt_s).round() as usize;
+            (outputs.saturating_sub(n), periods)
+        })
+        .collect();
+    let mut projections: Vec<FourierProjection> = harmonics
+        .iter()
+        .zip(&windows)
+        .map(|(&(_, w), &(first, _))| FourierProjection::new(first as f64 * dt_s, dt_s, w))
+        .collect();
+    let stride = stride.max(1);
+    let mut simulated_m = Vec::with_capacity(outputs.div_ceil(stride));
+    let (mut x0, mut v0, mut k) = (0.0, 0.0, 0);
     sim.run(&mut |o: &Output<'_>| {
-        if x5.is_empty() {
-            v0 = o.state.rate(Dof::X5) * b * wn;
+        let x5 = o.state.position(Dof::X5) * b;
+        if k == 0 {
+            (x0, v0) = (x5, o.state.rate(Dof::X5) * b * wn);
         }
-        x5.push(o.state.position(Dof::X5) * b);
+        if k % stride == 0 {
+            simulated_m.push(x5);
+        }
+        for (p, &(first, _)) in projections.iter_mut().zip(&windows) {
+            if k >= first {
+                // Less the first value: the sums stay of the oscillation's size.
+                p.push(x5 - x0);
+            }
+        }
+        k += 1;
         ControlFlow::Continue(())
     })?;
-    let dt_s = sim.options().dt_tau * sim.options().every as f64 / wn;
-    let analytic = analytic_box(model, mass, x5.first().copied().unwrap_or(0.0), v0);
-    let t_end = (x5.len().saturating_sub(1)) as f64 * dt_s;
-    let window_start_s = 0.5 * t_end;
+    let analytic = analytic_box(model, mass, x0, v0);
     let components = analytic
         .harmonics
         .iter()
         .zip(analytic.amplitude_phase())
+        .zip(projections.iter().zip(&windows))
         .enumerate()
-        .map(|(i, (&(f, w), (amp, psi)))| {
+        .map(|(i, ((&(f, w), (amp, psi)), (p, &(_, periods))))| {
             let label = if model.physical.interference_n[0] != 0.0 && i == 0 {
                 "low"
             } else {
                 "high"
             };
-            // The largest whole number of periods in the steady window, ending at the end.
-            let period = std::f64::consts::TAU / w;
-            let periods = ((t_end - window_start_s) / period).floor() as usize;
-            let n = ((periods as f64 * period) / dt_s).round() as usize;
-            let first = x5.len().saturating_sub(n);
-            let window = &x5[first..];
-            let mean = window.iter().sum::<f64>() / window.len().max(1) as f64;
-            let centred: Vec<f64> = window.iter().map(|x| x - mean).collect();
-            let (sim_amp, sim_psi) = fourier_component(&centred, first as f64 * dt_s, dt_s, w);
+            let (sim_amp, sim_psi) = p.amplitude_phase_about_mean();
             BoxComponent {
                 label,
                 force_n: f,
@@ -196,15 +219,13 @@ pub fn compare_box_response(
             }
         })
         .collect();
-    let stride = stride.max(1);
-    let t_s: Vec<f64> = (0..x5.len())
-        .step_by(stride)
-        .map(|k| k as f64 * dt_s)
+    let t_s: Vec<f64> = (0..simulated_m.len())
+        .map(|i| (i * stride) as f64 * dt_s)
         .collect();
     Ok(BoxComparison {
         analytic_m: t_s.iter().map(|&t| analytic.displacement(t)).collect(),
         analytic_steady_m: t_s.iter().map(|&t| analytic.steady(t).0).collect(),
-        simulated_m: x5.iter().step_by(stride).copied().collect(),
+        simulated_m,
         t_s,
         analytic,
         mass,

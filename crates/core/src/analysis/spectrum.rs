@@ -110,14 +110,79 @@ pub fn amplitude_spectrum(samples: &[f64], dt_s: f64) -> Result<Spectrum, Spectr
 /// projection over the samples (exact when they span whole periods of ω and of every other
 /// harmonic present). Returns (A, ψ) with ψ in (−π, π].
 pub fn fourier_component(samples: &[f64], t0_s: f64, dt_s: f64, omega_rad_s: f64) -> (f64, f64) {
-    let n = samples.len().max(1) as f64;
-    let (mut c, mut s) = (0.0, 0.0);
-    for (k, x) in samples.iter().enumerate() {
-        let phase = omega_rad_s * (t0_s + k as f64 * dt_s);
-        c += x * crate::math::cos(phase);
-        s += x * crate::math::sin(phase);
+    let mut p = FourierProjection::new(t0_s, dt_s, omega_rad_s);
+    for x in samples {
+        p.push(*x);
     }
-    let (a, b) = (2.0 * c / n, 2.0 * s / n);
-    // x ≈ a cos ωt + b sin ωt = A cos(ωt − ψ), A = |(a, b)|, ψ = atan2(b, a).
-    (crate::math::hypot(a, b), crate::math::atan2(b, a))
+    p.amplitude_phase()
+}
+
+/// [`fourier_component`] of samples that arrive one by one (a run's outputs), so that a long
+/// run need not keep them; [`FourierProjection::amplitude_phase_about_mean`] removes the
+/// samples' mean first, as projecting the centred samples would.
+#[derive(Debug, Clone, Copy)]
+pub struct FourierProjection {
+    t0_s: f64,
+    dt_s: f64,
+    omega_rad_s: f64,
+    n: u64,
+    /// Σ x cos ωt and Σ x sin ωt.
+    c: f64,
+    s: f64,
+    /// Σ x, Σ cos ωt and Σ sin ωt, for the mean's share.
+    sum: f64,
+    sum_cos: f64,
+    sum_sin: f64,
+}
+
+impl FourierProjection {
+    /// A projection onto frequency ω of samples at t0 + k dt, k = 0, 1, ...
+    pub fn new(t0_s: f64, dt_s: f64, omega_rad_s: f64) -> Self {
+        Self {
+            t0_s,
+            dt_s,
+            omega_rad_s,
+            n: 0,
+            c: 0.0,
+            s: 0.0,
+            sum: 0.0,
+            sum_cos: 0.0,
+            sum_sin: 0.0,
+        }
+    }
+
+    /// The next sample.
+    pub fn push(&mut self, x: f64) {
+        let phase = self.omega_rad_s * (self.t0_s + self.n as f64 * self.dt_s);
+        let (cos, sin) = (crate::math::cos(phase), crate::math::sin(phase));
+        self.c += x * cos;
+        self.s += x * sin;
+        self.sum += x;
+        self.sum_cos += cos;
+        self.sum_sin += sin;
+        self.n += 1;
+    }
+
+    /// (A, ψ) of the samples so far, as [`fourier_component`] gives them.
+    pub fn amplitude_phase(&self) -> (f64, f64) {
+        Self::polar(self.c, self.s, self.n)
+    }
+
+    /// (A, ψ) of the samples so far less their mean: Σ (x − x̄) cos ωt = Σ x cos ωt − x̄ Σ cos ωt
+    /// (push samples less a value near theirs, such as the first, to keep the sums small).
+    pub fn amplitude_phase_about_mean(&self) -> (f64, f64) {
+        let mean = self.sum / self.n.max(1) as f64;
+        Self::polar(
+            self.c - mean * self.sum_cos,
+            self.s - mean * self.sum_sin,
+            self.n,
+        )
+    }
+
+    fn polar(c: f64, s: f64, n: u64) -> (f64, f64) {
+        let n = n.max(1) as f64;
+        let (a, b) = (2.0 * c / n, 2.0 * s / n);
+        // x ≈ a cos ωt + b sin ωt = A cos(ωt − ψ), A = |(a, b)|, ψ = atan2(b, a).
+        (crate::math::hypot(a, b), crate::math::atan2(b, a))
+    }
 }

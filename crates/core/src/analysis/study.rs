@@ -16,11 +16,11 @@ use std::ops::ControlFlow;
 
 use crate::design::{Design, DesignError, Joint};
 use crate::engine::{
-    Observer, Output, RunError, RunningSummary, SimOptions, Simulation, Start, StateSampler,
-    StopFlag, Summary, batch_groups, run_batch,
+    Envelope, Observer, Output, RunError, RunningSummary, SignalPoints, SimOptions, Simulation,
+    Start, StopFlag, Summary, batch_groups, run_batch,
 };
 use crate::error::{ErrorKind, Kinded, OptionField};
-use crate::model::{MassError, MassResolver, Model, ReducedState, Response};
+use crate::model::{Dof, MassError, MassResolver, Model};
 
 /// Why a variation (`KEY=v1,v2,...`) or a varied design is not usable (bad input).
 #[derive(Debug, thiserror::Error)]
@@ -272,6 +272,38 @@ impl StudyCase {
         }
     }
 
+    /// The words of [`StudyCase::label`] that tell this case from the others of `cases`
+    /// (design, joint, the key's last part `=` the value; the whole label when nothing
+    /// differs): a legend of eight cases
+    /// then reads `damping_n_s_per_m=1000` rather than the design, joint and key eight times.
+    pub fn short_label(&self, cases: &[&StudyCase]) -> String {
+        let words = |c: &StudyCase| -> [String; 3] {
+            [
+                c.base_name.clone(),
+                c.joint.as_str().to_string(),
+                // The key's last part: the notes' tables name it whole.
+                c.varied.as_ref().map_or(String::new(), |(k, v)| {
+                    format!("{}={v}", k.rsplit('.').next().unwrap_or(k))
+                }),
+            ]
+        };
+        let mine = words(self);
+        let all: Vec<[String; 3]> = cases.iter().map(|c| words(c)).collect();
+        let differs: Vec<&String> = (0..3)
+            .filter(|&i| all.iter().any(|w| w[i] != mine[i]))
+            .map(|i| &mine[i])
+            .collect();
+        if differs.is_empty() {
+            self.label()
+        } else {
+            differs
+                .into_iter()
+                .map(String::as_str)
+                .collect::<Vec<_>>()
+                .join(" ")
+        }
+    }
+
     /// Entity path parts: design, joint, then the key and the value's tag.
     pub fn path_parts(&self) -> Vec<String> {
         let mut parts = vec![self.base_name.clone(), self.joint.as_str().to_string()];
@@ -336,20 +368,27 @@ impl Kinded for StudyError {
     }
 }
 
-/// What a case's run computes: its amplitudes and its sampled states. The rest of a
-/// [`StudyResult`] (the simulation and the responses) follows from the case again
-/// ([`StudyResult::new`]), so a shard of a study keeps only this.
+/// The buckets of a case's plotted envelope: at most this many, so that a study's recording
+/// and memory stay the same size whatever its duration (8 192 points per coordinate and case
+/// at most; an 8-case study of any length records about 10 MB).
+pub const MAX_PLOT_BUCKETS: usize = 4096;
+
+/// What a case's run computes: its amplitudes and the envelope of its displacements. The rest
+/// of a [`StudyResult`] (the simulation) follows from the case again ([`StudyResult::new`]),
+/// so a shard of a study keeps only this.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaseRun {
     /// Amplitudes over the second half, and the start-up peak |x| over the whole run.
     pub summary: Summary,
     /// Peak-to-peak of δ1, δ2, x1, x2, x4, x5, x6 over the first half (m).
     pub startup_peak_to_peak_m: [f64; 7],
-    /// (τ, state) of every [`Simulation::series_stride`]-th output.
-    pub sample_states: Vec<(f64, ReducedState)>,
+    /// The min/max envelope of δ1, δ2, x1, x2, x4, x5, x6 (m), in [`Dof::ALL`] order
+    /// ([`Envelope::of_displacements`]): every extremum of every output, at most
+    /// [`MAX_PLOT_BUCKETS`] buckets.
+    pub series: Vec<SignalPoints>,
 }
 
-/// A finished case: its amplitudes and the samples to plot.
+/// A finished case: its amplitudes and the envelope to plot.
 #[derive(Debug, Clone)]
 pub struct StudyResult {
     /// The case.
@@ -361,10 +400,8 @@ pub struct StudyResult {
     /// Peak-to-peak of δ1, δ2, x1, x2, x4, x5, x6 over the first half (m): the start-up
     /// transient's swing, which the static offsets do not enter (unlike the peak |x|).
     pub startup_peak_to_peak_m: [f64; 7],
-    /// The series samples (every [`Simulation::series_stride`]-th output).
-    pub samples: Vec<Response>,
-    /// Their times and states.
-    pub sample_states: Vec<(f64, ReducedState)>,
+    /// The min/max envelope of each displacement (m), in [`Dof::ALL`] order.
+    pub series: Vec<SignalPoints>,
 }
 
 impl StudyResult {
@@ -373,28 +410,25 @@ impl StudyResult {
         CaseRun {
             summary: self.summary.clone(),
             startup_peak_to_peak_m: self.startup_peak_to_peak_m,
-            sample_states: self.sample_states.clone(),
+            series: self.series.clone(),
         }
     }
 
     /// The result of `case`, simulated as `simulation` ([`case_simulation`]), from what its run
-    /// computed: the samples' responses are recomputed from their states, bit for bit those
-    /// of the run.
+    /// computed.
     pub fn new(case: StudyCase, simulation: Simulation, run: CaseRun) -> Self {
-        let model = simulation.model();
-        let samples = run
-            .sample_states
-            .iter()
-            .map(|(tau, state)| model.response(*tau, state))
-            .collect();
         Self {
             case,
             summary: run.summary,
             startup_peak_to_peak_m: run.startup_peak_to_peak_m,
-            samples,
-            sample_states: run.sample_states,
+            series: run.series,
             simulation,
         }
+    }
+
+    /// The plotted envelope of one coordinate.
+    pub fn series_of(&self, dof: Dof) -> &SignalPoints {
+        &self.series[dof.index()]
     }
 }
 /// The swing (max − min) of every coordinate before a time.
@@ -441,7 +475,7 @@ pub fn case_simulation(
 
 /// What watches a case's run: the summary, the start-up swing, the sampled states and the
 /// stop flag.
-type CaseObservers<'s> = (RunningSummary, SwingUntil, StateSampler, StopFlag<'s>);
+type CaseObservers<'s> = (RunningSummary, SwingUntil, Envelope, StopFlag<'s>);
 
 fn observers_of<'s>(
     sim: &Simulation,
@@ -454,17 +488,17 @@ fn observers_of<'s>(
             lo: [f64::INFINITY; 7],
             hi: [f64::NEG_INFINITY; 7],
         },
-        StateSampler::new(sim.series_stride(), sim.output_count()),
+        Envelope::of_displacements(sim, MAX_PLOT_BUCKETS),
         StopFlag(stop),
     )
 }
 
 fn case_run(observers: CaseObservers<'_>) -> CaseRun {
-    let (summary, swing, sampler, _) = observers;
+    let (summary, swing, envelope, _) = observers;
     CaseRun {
         summary: summary.finish(),
         startup_peak_to_peak_m: std::array::from_fn(|i| (swing.hi[i] - swing.lo[i]).max(0.0)),
-        sample_states: sampler.samples,
+        series: envelope.finish(),
     }
 }
 

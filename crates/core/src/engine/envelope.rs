@@ -66,7 +66,7 @@ struct Point {
 /// output instead of 500. Without an even spacing (or on a speed ramp) they are exact.
 #[derive(Debug, Clone)]
 pub struct Envelope {
-    signals: Vec<SignalFn>,
+    signals: Signals,
     bucket_outputs: u64,
     seen: u64,
     /// The outputs' spacing in τ, when the sweep may be used.
@@ -85,7 +85,51 @@ pub struct Envelope {
     points: Vec<SignalPoints>,
 }
 
+/// What an envelope's signals are read from.
+#[derive(Debug, Clone)]
+enum Signals {
+    /// Each output's response (evaluated from the sweep or exactly).
+    Responses(Vec<SignalFn>),
+    /// The seven displacements δ1, δ2, x1, x2, x4, x5, x6 ([`crate::model::Dof::ALL`]
+    /// order), read from the output's state without a response.
+    Displacements,
+}
+
+impl Signals {
+    fn len(&self) -> usize {
+        match self {
+            Signals::Responses(s) => s.len(),
+            Signals::Displacements => 7,
+        }
+    }
+}
+
 impl Envelope {
+    /// The envelope of the seven displacements δ1, δ2, x1, x2, x4, x5, x6 of a run of `sim`
+    /// (in [`crate::model::Dof::ALL`] order), read from each output's state (no response is
+    /// computed), in buckets of at least [`Simulation::series_stride`] outputs and at most
+    /// `max_buckets` of them: what a study plots of each case.
+    pub fn of_displacements(sim: &Simulation, max_buckets: usize) -> Self {
+        let bucket_outputs = sim
+            .series_stride()
+            .max(sim.output_count().div_ceil(max_buckets.max(1)));
+        Self {
+            signals: Signals::Displacements,
+            ..Self::with_bucket(&[], bucket_outputs)
+        }
+        .sized()
+    }
+
+    /// The per-signal buffers sized for the signals.
+    fn sized(mut self) -> Self {
+        let n = self.signals.len();
+        self.lo = vec![Point::default(); n];
+        self.hi = vec![Point::default(); n];
+        self.values = vec![0.0; n];
+        self.points = vec![SignalPoints::default(); n];
+        self
+    }
+
     /// The envelope of `signals` over a run of `sim` in at most [`MAX_BUCKETS`] buckets
     /// (`full_rate`: one output per bucket, every output kept).
     pub fn of(sim: &Simulation, signals: &[SignalFn], full_rate: bool) -> Self {
@@ -105,7 +149,7 @@ impl Envelope {
     /// response evaluated exactly.
     pub fn with_bucket(signals: &[SignalFn], bucket_outputs: usize) -> Self {
         Self {
-            signals: signals.to_vec(),
+            signals: Signals::Responses(signals.to_vec()),
             bucket_outputs: bucket_outputs.max(1) as u64,
             seen: 0,
             spacing_tau: None,
@@ -118,17 +162,21 @@ impl Envelope {
         }
     }
 
-    /// The response of `out`: from the sweep when the outputs are evenly spaced from the
-    /// first, else exact.
-    fn response(&mut self, out: &Output<'_>) -> Response {
+    /// The response of `out`, the `seen`-th output: from the sweep when the outputs are evenly
+    /// spaced `spacing_tau` from the first, else exact (and exact from then on).
+    fn response(
+        sweep: &mut Option<(f64, PhasorSweep)>,
+        spacing_tau: &mut Option<f64>,
+        seen: u64,
+        out: &Output<'_>,
+    ) -> Response {
         let model = out.model();
-        let Some(h) = self.spacing_tau else {
+        let Some(h) = *spacing_tau else {
             return out.response();
         };
-        let (tau0, sweep) = self
-            .sweep
-            .get_or_insert_with(|| (out.tau, model.excitation().sweep(out.tau, h)));
-        let expected = *tau0 + self.seen as f64 * h;
+        let (tau0, sweep) =
+            sweep.get_or_insert_with(|| (out.tau, model.excitation().sweep(out.tau, h)));
+        let expected = *tau0 + seen as f64 * h;
         let [stage, _, _] = sweep.next_step();
         match model.excitation().transmission_error_cos(&stage) {
             Some(cos) if (out.tau - expected).abs() <= 1e-9 * h => {
@@ -138,7 +186,7 @@ impl Envelope {
             }
             // Uneven outputs or a speed ramp: exact from here on.
             _ => {
-                self.spacing_tau = None;
+                *spacing_tau = None;
                 out.response()
             }
         }
@@ -181,14 +229,23 @@ impl Observer for Envelope {
         if self.in_bucket == self.bucket_outputs {
             self.flush();
         }
-        let r = self.response(out);
-        for (v, signal) in self.values.iter_mut().zip(&self.signals) {
-            *v = signal(&r);
-        }
+        let (t_s, tau) = match &self.signals {
+            Signals::Displacements => {
+                self.values.copy_from_slice(&out.displacements_m());
+                (out.t_s(), out.tau)
+            }
+            Signals::Responses(signals) => {
+                let r = Self::response(&mut self.sweep, &mut self.spacing_tau, self.seen, out);
+                for (v, signal) in self.values.iter_mut().zip(signals) {
+                    *v = signal(&r);
+                }
+                (r.t_s, r.tau)
+            }
+        };
         let here = |value| Point {
             index: self.seen,
-            t_s: r.t_s,
-            tau: r.tau,
+            t_s,
+            tau,
             value,
         };
         if self.in_bucket == 0 {
