@@ -34,9 +34,13 @@ pub fn batchable(sims: &[&Simulation]) -> bool {
 /// Whether every lane's state is bounded (as [`check_finite`] finds it).
 #[inline]
 fn bounded<const N: usize>(y: &[[f64; 4]; N]) -> [bool; 4] {
-    y.iter().fold([true; 4], |ok, q| {
-        std::array::from_fn(|r| ok[r] & (q[r].abs() < DIVERGENCE_LIMIT))
-    })
+    // Lane masks of all ones while bounded (a NaN compares false), folded with `and`: four
+    // packed compares and ands per state. Folded as `bool`s, LLVM packed and shifted bytes
+    // for every state (about 400 instructions a step, a tenth of a batched study).
+    let ok = y.iter().fold([-1i64; 4], |ok, q| {
+        std::array::from_fn(|r| ok[r] & -i64::from(q[r].abs() < DIVERGENCE_LIMIT))
+    });
+    ok.map(|m| m != 0)
 }
 
 /// `sims` dealt into groups for [`run_batch`], each in the order of `sims`: runs that
