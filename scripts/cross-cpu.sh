@@ -10,7 +10,10 @@ command -v qemu-x86_64 >/dev/null || {
     echo "qemu-x86_64 not found: apt-get install qemu-user" >&2
     exit 2
 }
+# The test binary `it`, not the geardyn binary it runs (both are artifacts of the build, in
+# an order cargo does not promise).
 bin=$(cargo test --release --test it --no-run --message-format=json 2>/dev/null |
+    grep '"target":{[^}]*"name":"it"' |
     sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -n 1)
 [ -x "$bin" ] || { echo "could not build the integration tests" >&2; exit 1; }
 for cpu in Nehalem Haswell; do
