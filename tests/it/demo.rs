@@ -151,6 +151,17 @@ fn the_demo_recording_holds_every_chapter_on_one_story_timeline() {
             .any(|l| l == "gear web: braided carbon/epoxy composite"),
         "{labels:?}"
     );
+    // Chapter 1: the close-up of the ordinary stage-1 mesh at rest under its load, turning
+    // with the 3D gears: the drive flanks touch in every frame (the static deflection is past
+    // the half backlash), the back flanks stand apart.
+    let states: Vec<String> = rec
+        .chunks_of("/closeup/ch1/state")
+        .flat_map(|c| texts(c, "Points2D:labels"))
+        .collect();
+    assert!(
+        states.len() > 100 && states.iter().all(|s| s.starts_with("in contact, back gap")),
+        "{states:?}"
+    );
     // Chapter 2: the contacts and the close-up, one row per frame (the close-up's style is
     // one more row, at the chapter's start, so that the end of the chapter clears it).
     assert_eq!(rec.temporal_rows("/scene/ch2/contacts"), MESH_CYCLE_FRAMES);

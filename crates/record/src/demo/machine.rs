@@ -319,6 +319,24 @@ pub(super) fn log(rec: &RecordingStream, chapter: &Chapter, story: &Story<'_>) -
             ratio,
         )?;
     }
+    // The ordinary design's stage-1 mesh in the close-up, turning as its 3D gears do and loaded
+    // to its static deflection: drive flanks touching, the backlash open on the back flanks.
+    let frames = (chapter.length_s * FPS) as usize + 1;
+    let fractions = (0..frames).map(|i| i as f64 / (frames - 1) as f64);
+    let times: Vec<f64> = fractions.map(|f| chapter.at(f)).collect();
+    let pinion_rad: Vec<f64> = times
+        .iter()
+        .map(|t| std::f64::consts::TAU * (t - chapter.start_s) / 7.0)
+        .collect();
+    let static_delta_m = demo.ordinary.model().static_equilibrium().delta_m[0];
+    super::closeup::log(
+        rec,
+        chapter,
+        &demo.ordinary.design,
+        &times,
+        &pinion_rad,
+        &vec![static_delta_m; times.len()],
+    )?;
     let m = machines.both().map(masses_kg);
     let colors = designs.map(|p| crate::palette::design_color(p.design.name(), 0));
     super::charts::log_bar_chart(

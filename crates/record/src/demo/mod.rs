@@ -60,11 +60,10 @@ fn blueprint(layout: Layout, machines: &[(&str, &Machine)]) -> Blueprint {
         .with_origin("/scene")
         .with_contents(contents)
         .into();
-    let closeup: ContainerLike = rerun::blueprint::Spatial2DView::new(
-        "stage-1 mesh close-up, true size (mm): chapters 2 and 3",
-    )
-    .with_origin("/closeup")
-    .into();
+    let closeup: ContainerLike =
+        rerun::blueprint::Spatial2DView::new("stage-1 mesh close-up, true size (mm): chapters 1-3")
+            .with_origin("/closeup")
+            .into();
     let text: ContainerLike = TextDocumentView::new("Chapter")
         .with_origin(CHAPTER_TEXT)
         .into();
