@@ -13,7 +13,7 @@ command -v qemu-x86_64 >/dev/null || {
 # The test binary `it`, not the geardyn binary it runs (both are artifacts of the build, in
 # an order cargo does not promise).
 bin=$(cargo test --release --test it --no-run --message-format=json 2>/dev/null |
-    grep '"target":{[^}]*"name":"it"' |
+    { grep '"target":{[^}]*"name":"it"' || true; } |
     sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -n 1)
 [ -x "$bin" ] || { echo "could not build the integration tests" >&2; exit 1; }
 for cpu in Nehalem Haswell; do

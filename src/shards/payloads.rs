@@ -113,6 +113,11 @@ impl Payload for CaseRun {
     const MIN_WORDS: usize = 2 + 35 + 5 + 5 + 7 + 2 + 2 + 7 + 1 + Dof::ALL.len();
 
     fn write(&self, w: &mut Words) {
+        debug_assert_eq!(
+            self.series.len(),
+            Dof::ALL.len(),
+            "one envelope per coordinate"
+        );
         write_summary(w, &self.summary);
         w.f64_array(&self.startup_peak_to_peak_m);
         w.usize(self.series.len());

@@ -782,7 +782,7 @@ fn the_analytic_box_overlay_with_the_whole_mass_matches_the_rigid_joint() {
 }
 
 /// A study runs its cases of equal step count four at a time in the batched step: every case's
-/// summary, start-up swing and sampled states are bit for bit those of the case run alone
+/// summary, start-up swing and plotted envelope are bit for bit those of the case run alone
 /// (`run_case`, the one-run loop), for six values of one key (two batches, the second not
 /// full) under both joints (different state sizes, never in one batch).
 #[test]

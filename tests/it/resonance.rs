@@ -658,6 +658,67 @@ fn recording_holds_the_map_image_surface_curves_and_notes() {
     }));
 }
 
+/// Four Q-map cells (one design, one start and step, four interferences) share one sweep of
+/// the gear terms in a batch and turn their interference side by side; each lane is, bit for
+/// bit at every step, its cell alone: for both joints and for the computed mesh stiffness of
+/// 16 harmonics. Here, in the integration tests, so that `scripts/cross-cpu.sh` runs it on
+/// emulated CPUs with and without FMA.
+#[test]
+fn batched_runs_of_cells_share_their_gear_terms_bit_for_bit() {
+    use geardyn::model::Batch;
+    for (name, joint) in [
+        ("ordinary", Joint::Flexible),
+        ("lightweight", Joint::Rigid),
+        ("ordinary-geometric", Joint::Flexible),
+    ] {
+        let d = Design::builtin(name).expect("built-in");
+        let cells: Vec<Model> = (0..4)
+            .map(|i| {
+                let mut p = d.params().clone();
+                p.mesh.stiffness_harmonics = 16;
+                p.interference.low_amplitude_n = 600.0 + 250.0 * i as f64;
+                p.interference.low_frequency_rad_s = 400.0 + 90.0 * i as f64;
+                p.interference.high_amplitude_n = 1200.0;
+                p.interference.high_frequency_rad_s = 7000.0 + 900.0 * i as f64;
+                Model::new(&p, joint, None)
+            })
+            .collect();
+        let (h, tau0, steps) = (0.0097, 0.5, 700);
+        macro_rules! check {
+            ($system:ident, $n:literal, $y0:expr) => {{
+                let systems: Vec<_> = cells.iter().map(Model::$system).collect();
+                let group = [&systems[0], &systems[1], &systems[2], &systems[3]];
+                let mut batch = Batch::new(group, [tau0; 4], [h; 4]);
+                assert!(batch.shares_gear_terms() && !batch.shares_sweep(), "{name}");
+                let y0: Vec<[f64; $n]> = cells.iter().map($y0).collect();
+                let mut alone: Vec<_> =
+                    (0..4).map(|r| Rk4::new(group[r], tau0, y0[r], h)).collect();
+                let mut y: [[f64; 4]; $n] = std::array::from_fn(|i| [0, 1, 2, 3].map(|r| y0[r][i]));
+                for step in 0..steps {
+                    batch.step(&mut y);
+                    for (r, rk) in alone.iter_mut().enumerate() {
+                        rk.step();
+                        let lane: [u64; $n] = std::array::from_fn(|i| y[i][r].to_bits());
+                        assert_eq!(
+                            lane,
+                            rk.state().map(f64::to_bits),
+                            "{name} {joint:?}, lane {r}, step {step}"
+                        );
+                    }
+                }
+            }};
+        }
+        match joint {
+            Joint::Flexible => check!(flexible, 14, |m: &Model| m
+                .initial_state(InitialCondition::Static)
+                .0),
+            Joint::Rigid => check!(rigid, 12, |m: &Model| m
+                .initial_state(InitialCondition::Static)
+                .rigid()),
+        }
+    }
+}
+
 /// Maps and curves run their runs four at a time in the lanes of the batched step
 /// (`geardyn::engine::run_batch`): every run's Q is bit for bit the one it gives alone
 /// (`VrSetup::q_run`, the scalar loop), for a map's cells (each lane its own interference,

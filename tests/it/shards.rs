@@ -131,7 +131,7 @@ fn merged_shards_equal_the_whole_run() {
 }
 
 /// A study of 4 values under both joints (8 cases: 3 and 7 do not divide it); each case's
-/// samples go through the shard as states and come back as the same responses.
+/// plotted envelope goes through the shard and comes back to the bit.
 #[test]
 fn merged_study_shards_equal_the_whole_run() {
     merge_equals_whole(

@@ -473,7 +473,7 @@ pub fn case_simulation(
     .map_err(|e| RunError::of(&case.design.origin)(e).into())
 }
 
-/// What watches a case's run: the summary, the start-up swing, the sampled states and the
+/// What watches a case's run: the summary, the start-up swing, the plotted envelope and the
 /// stop flag.
 type CaseObservers<'s> = (RunningSummary, SwingUntil, Envelope, StopFlag<'s>);
 
@@ -502,7 +502,7 @@ fn case_run(observers: CaseObservers<'_>) -> CaseRun {
     }
 }
 
-/// Runs one case's simulation: its amplitudes, start-up swing and sampled states.
+/// Runs one case's simulation: its amplitudes, start-up swing and plotted envelope.
 pub fn run_case(
     case: &StudyCase,
     sim: &Simulation,

@@ -21,8 +21,8 @@ mod warnings;
 pub use batch::{BATCH_LANES, batch_groups, batchable, run_batch};
 pub use envelope::{Envelope, MAX_BUCKETS, SignalFn, SignalPoints};
 pub use observers::{
-    CollectError, Collected, ContactChanges, CsvRows, Sample, Sampler, StateSampler, StopFlag,
-    collect, collect_with,
+    CollectError, Collected, ContactChanges, CsvRows, Sample, Sampler, StopFlag, collect,
+    collect_with,
 };
 pub use options::{Horizon, IntegratorKind, RunError, SimOptions, SimulationError};
 pub use run::{MAX_STEPS, Observer, Outcome, Output, RunReport, Simulation, Start};

@@ -11,7 +11,7 @@ use super::{
     SimulationError, Summary,
 };
 use crate::error::{ErrorKind, Kinded};
-use crate::model::{Contact, ReducedState, Response};
+use crate::model::{Contact, Response};
 
 /// What a [`Sampler`] keeps of an output.
 pub trait Sample {
@@ -27,16 +27,6 @@ impl Sample for Response {
     }
 }
 
-/// The time and state: the run itself, from which every [`Response`] is recomputed bit for bit
-/// ([`crate::model::Model::response`]), in 15 numbers instead of a response's 60 (what a
-/// study's shard stores).
-impl Sample for (f64, ReducedState) {
-    #[inline]
-    fn of(out: &Output<'_>) -> Self {
-        (out.tau, out.state)
-    }
-}
-
 /// Keeps every `stride`-th output's [`Response`] (or another [`Sample`]), the start included.
 #[derive(Debug, Clone)]
 pub struct Sampler<T = Response> {
@@ -45,9 +35,6 @@ pub struct Sampler<T = Response> {
     /// The kept samples, in time order.
     pub samples: Vec<T>,
 }
-
-/// A sampler of times and states.
-pub type StateSampler = Sampler<(f64, ReducedState)>;
 
 impl<T> Sampler<T> {
     /// A sampler keeping every `stride`-th output (at least every one), with room for a run of

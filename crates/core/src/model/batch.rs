@@ -139,7 +139,8 @@ impl<J> Batch<J> {
     }
 
     /// Whether the four runs share one sweep of the gear terms (mesh and bearing stiffness,
-    /// transmission error) and only their interference is their own.
+    /// transmission error): with their interference their own, or with everything shared
+    /// ([`Batch::shares_sweep`]).
     pub fn shares_gear_terms(&self) -> bool {
         !matches!(self.sweeps.sharing, Sharing::None)
     }
