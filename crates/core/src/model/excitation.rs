@@ -430,19 +430,21 @@ impl Excitation {
             rot_half: half,
             start_stage: self.at(tau0),
             ph,
+            chirp: Chirp::default(),
         }
     }
 }
 
 /// Produces the stage terms at τ_n, τ_n + h/2 and τ_n + h for n = 0, 1, ... by rotating phasors;
-/// every 64 steps they are evaluated exactly again, so the result stays within 1e-13 of [`Excitation::at`].
+/// every 64 steps they are evaluated exactly again, so the result stays within 1e-13 of
+/// [`Excitation::at`] (2e-13 on a speed ramp, whose mesh phasors turn by a [`Chirp`]).
 ///
 /// When both interference amplitudes are 0 (the built-in designs), its two phasors are not
 /// rotated at all and the force is exactly 0: 5 of the 7 rotations instead of 7.
 #[derive(Debug, Clone)]
 pub struct PhasorSweep {
     exc: Excitation,
-    /// On a speed ramp the mesh lanes are evaluated exactly: their rotation is not constant.
+    /// On a speed ramp the mesh lanes turn by a [`Chirp`]: their rotation is not constant.
     ramp: Option<SpeedRamp>,
     interference: bool,
     tau0: f64,
@@ -451,6 +453,43 @@ pub struct PhasorSweep {
     rot_half: Instant,
     ph: Instant,
     start_stage: Stage,
+    /// On a speed ramp, the meshes' rotation per half step and how it turns.
+    chirp: Chirp,
+}
+
+/// Steps a [`Chirp`] plan runs before the meshes' phasors and rotations are evaluated exactly
+/// again: 32 half steps of compounded rotations keep them within about 1e-13 of exact.
+const CHIRP_STEPS: u64 = 16;
+
+/// The meshes' phasors on a speed ramp, turned half step by half step by a rotation that itself
+/// turns at a constant rate: on the ramp the mesh phase Ω c(τ) is quadratic in τ (its change
+/// over a half step δ grows by Ω ρ δ² from one half step to the next), on the holds linear.
+/// A plan covers [`CHIRP_STEPS`] steps inside one part of the profile and starts from exact
+/// values; steps across a corner of the profile are evaluated exactly. Two complex products
+/// per mesh and half step instead of a sine and cosine of a large argument.
+#[derive(Debug, Clone, Copy, Default)]
+struct Chirp {
+    /// Steps left on the plan (0: plan again at the next step).
+    left: u64,
+    /// Each mesh's rotation over the next half step (cos, sin).
+    rot_c: [f64; 2],
+    rot_s: [f64; 2],
+    /// How that rotation turns from one half step to the next (cos, sin).
+    turn_c: [f64; 2],
+    turn_s: [f64; 2],
+}
+
+impl Chirp {
+    /// Mesh phasors `(c, s)` turned by the rotation, which then turns.
+    #[inline(always)]
+    fn advance(&mut self, c: &mut [f64; N_GEAR], s: &mut [f64; N_GEAR]) {
+        for j in 0..2 {
+            let (rc, rs) = (self.rot_c[j], self.rot_s[j]);
+            (c[j], s[j]) = (c[j] * rc - s[j] * rs, s[j] * rc + c[j] * rs);
+            let (tc, ts) = (self.turn_c[j], self.turn_s[j]);
+            (self.rot_c[j], self.rot_s[j]) = (rc * tc - rs * ts, rs * tc + rc * ts);
+        }
+    }
 }
 
 impl PhasorSweep {
@@ -484,21 +523,34 @@ impl PhasorSweep {
     }
 
     /// The stages of the next step on a speed ramp: the bearing and interference lanes rotate
-    /// as at constant speed, the mesh lanes are evaluated exactly on the ramp's clock (their
-    /// rotation per step changes).
+    /// as at constant speed, the mesh lanes follow the ramp's clock ([`Chirp`]; exactly at the
+    /// profile's corners).
     #[inline(never)]
     fn next_ramped_step(&mut self, ramp: SpeedRamp) -> [Stage; 3] {
         let tau = self.tau0 + self.step as f64 * self.h;
+        if self.chirp.left == 0 {
+            self.plan_chirp(&ramp, tau);
+        }
         let mut mid = self.ph.gear.rotated(&self.rot_half.gear);
         self.step += 1;
         let end_tau = self.tau0 + self.step as f64 * self.h;
+        let mid_tau = tau + 0.5 * self.h;
         let mut end = mid.rotated(&self.rot_half.gear);
+        if self.chirp.left > 0 {
+            self.chirp.left -= 1;
+            mid.c[..2].copy_from_slice(&self.ph.gear.c[..2]);
+            mid.s[..2].copy_from_slice(&self.ph.gear.s[..2]);
+            self.chirp.advance(&mut mid.c, &mut mid.s);
+            end.c[..2].copy_from_slice(&mid.c[..2]);
+            end.s[..2].copy_from_slice(&mid.s[..2]);
+            self.chirp.advance(&mut end.c, &mut end.s);
+        } else {
+            self.exc.set_mesh_lanes(&ramp, &mut mid, mid_tau);
+            self.exc.set_mesh_lanes(&ramp, &mut end, end_tau);
+        }
         if self.step.is_multiple_of(RESEED_STEPS) {
             end = self.exc.gear_at(end_tau);
         }
-        let mid_tau = tau + 0.5 * self.h;
-        self.exc.set_mesh_lanes(&ramp, &mut mid, mid_tau);
-        self.exc.set_mesh_lanes(&ramp, &mut end, end_tau);
         self.ph.gear = end;
         let mut s1 = self.exc.ramped_gear_stage(&ramp, &mid, mid_tau);
         let mut s2 = self.exc.ramped_gear_stage(&ramp, &end, end_tau);
@@ -508,6 +560,35 @@ impl PhasorSweep {
         let s0 = self.start_stage;
         self.start_stage = s2;
         [s0, s1, s2]
+    }
+
+    /// A [`Chirp`] for the next [`CHIRP_STEPS`] steps from `tau` when they lie within one part
+    /// of the profile (the hold before, the ramp, the hold after), from the meshes' exact
+    /// phasors at `tau`; otherwise none, and the next step is evaluated exactly.
+    #[inline(never)]
+    fn plan_chirp(&mut self, ramp: &SpeedRamp, tau: f64) {
+        let last = tau + CHIRP_STEPS as f64 * self.h;
+        let on_ramp = tau >= ramp.hold_tau && last <= ramp.end_tau;
+        if !(last <= ramp.hold_tau || on_ramp || tau >= ramp.end_tau) {
+            self.chirp.left = 0;
+            return;
+        }
+        self.exc.set_mesh_lanes(ramp, &mut self.ph.gear, tau);
+        let half = 0.5 * self.h;
+        // c(τ + δ) − c(τ) = δ r(τ + δ/2) on the ramp (c is quadratic) and on the holds.
+        let first = half * ramp.ratio(tau + 0.5 * half);
+        let growth = if on_ramp {
+            ramp.rate_per_tau * half * half
+        } else {
+            0.0
+        };
+        for j in 0..2 {
+            (self.chirp.rot_s[j], self.chirp.rot_c[j]) =
+                crate::math::sin_cos(self.exc.omega[j] * first);
+            (self.chirp.turn_s[j], self.chirp.turn_c[j]) =
+                crate::math::sin_cos(self.exc.omega[j] * growth);
+        }
+        self.chirp.left = CHIRP_STEPS;
     }
 
     /// Sets the phasors to the end of step number `self.step`, evaluated exactly.
@@ -638,5 +719,68 @@ impl crate::solver::StageSweep<Stage> for PhasorSweep {
 
     fn now(&self) -> Stage {
         self.start_stage
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::{Design, Joint};
+    use crate::model::Model;
+
+    /// The largest difference between the sweep's stages and the exact terms at their times,
+    /// over `steps` steps of `h` from `tau0`, each term relative to its bound.
+    fn worst_difference(exc: &Excitation, tau0: f64, h: f64, steps: u64) -> f64 {
+        let mut sweep = exc.sweep(tau0, h);
+        let mut worst: f64 = 0.0;
+        let scale = |x: f64| x.abs().max(1.0);
+        for n in 0..steps {
+            let tau = tau0 + n as f64 * h;
+            let stages = sweep.next_step();
+            for (j, s) in stages.iter().enumerate() {
+                let t = if j == 0 {
+                    tau
+                } else {
+                    tau + j as f64 * 0.5 * h
+                };
+                let t = if j == 2 { tau0 + (n + 1) as f64 * h } else { t };
+                let e = exc.at(t);
+                let pairs = [
+                    (s.k_mesh[0], e.k_mesh[0]),
+                    (s.k_mesh[1], e.k_mesh[1]),
+                    (s.k_bearing[0], e.k_bearing[0]),
+                    (s.k_bearing[2], e.k_bearing[2]),
+                    (s.te_accel[0], e.te_accel[0]),
+                    (s.te_accel[1], e.te_accel[1]),
+                ];
+                for (got, want) in pairs {
+                    worst = worst.max((got - want).abs() / scale(want));
+                }
+            }
+        }
+        worst
+    }
+
+    /// On a speed ramp the sweep's mesh terms follow the ramp's clock: within 2e-13 of the
+    /// exact terms (relative) at every stage of a run that holds, ramps (tripling the speed)
+    /// and holds again, with steps that straddle both corners of the profile. (The exact
+    /// terms' own phase Ω c(τ) + φ rounds to about 1e-13 at these τ: the sweep was within
+    /// 5e-15 when it evaluated them the same way at every stage, 9e-14 with its chirp.)
+    #[test]
+    fn the_ramped_sweep_follows_the_exact_terms() {
+        let d = Design::builtin("ordinary").expect("built-in");
+        let model = Model::new(d.params(), Joint::Flexible, None);
+        let h = 0.0101;
+        let ramp = SpeedRamp {
+            hold_tau: 333.3333,
+            end_tau: 1666.6667,
+            rate_per_tau: 2.0 / (1666.6667 - 333.3333),
+        };
+        let exc = model.excitation().clone().with_speed_ramp(ramp);
+        let worst = worst_difference(&exc, 0.0, h, 200_000);
+        assert!(worst < 2e-13, "worst relative difference {worst:e}");
+        // And at constant speed, the documented 1e-13.
+        let worst = worst_difference(model.excitation(), 0.0, h, 200_000);
+        assert!(worst < 1e-13, "constant speed: {worst:e}");
     }
 }
