@@ -158,8 +158,8 @@ ordinary, gaps closed, Rest, rigid: 53f9a4ea97912225\n\
 ordinary, gaps closed, Static, flexible: 0c7d6323990e871b\n\
 ordinary, gaps closed, Static, rigid: 6411564b653ea0d7\n\
 ordinary, Rest, flexible, DOPRI5: ab4eaa11b3f4c297\n\
-ordinary, Static, flexible, run-up: 788da1a5332200e3\n\
-ordinary, Static, rigid, run-up: 1c6aba61581b591d";
+ordinary, Static, flexible, run-up: e0667f553861266a\n\
+ordinary, Static, rigid, run-up: 8627bcea0cb18d7b";
 
 #[test]
 fn trajectories_have_the_same_bits_on_every_machine() {
