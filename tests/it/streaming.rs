@@ -117,6 +117,52 @@ fn the_mesh_force_bound_holds_at_every_output_and_skips_most_of_them() {
     }
 }
 
+/// The same bound on a speed ramp (a run-up skips the forces of most steps with it): the
+/// sweep's stiffness comes from its chirp there, and the bound still holds at every output of
+/// a run that holds, ramps to twice the speed and holds again.
+#[test]
+fn the_mesh_force_bound_holds_on_a_speed_ramp() {
+    use geardyn::engine::{Horizon, Simulation};
+    use geardyn::model::{Model, SpeedRamp};
+    let d = Design::builtin("ordinary").expect("built-in");
+    let ramp = SpeedRamp {
+        hold_tau: 400.0,
+        end_tau: 2400.0,
+        rate_per_tau: 1.0 / 2000.0,
+    };
+    for joint in [Joint::Flexible, Joint::Rigid] {
+        let model = Model::new(d.params(), joint, None).with_speed_ramp(ramp);
+        let sim = Simulation::new(
+            model,
+            SimOptions {
+                horizon: Horizon::Steps(300_000),
+                ..SimOptions::default()
+            },
+        )
+        .expect("valid");
+        let mut outputs = 0u64;
+        sim.run(&mut |o: &Output<'_>| {
+            let f = o.mesh_forces_n();
+            let b = o
+                .mesh_force_bounds_n()
+                .expect("an RK4 run has its sweep's stiffness");
+            for j in 0..2 {
+                assert!(
+                    b[j] >= f[j],
+                    "{joint:?} τ {}: bound {} < force {}",
+                    o.tau,
+                    b[j],
+                    f[j]
+                );
+            }
+            outputs += 1;
+            ControlFlow::Continue(())
+        })
+        .expect("runs");
+        assert!(outputs > 299_000);
+    }
+}
+
 #[test]
 fn the_csv_of_the_streamed_run_is_every_response() {
     let stop = AtomicBool::new(false);

@@ -431,9 +431,23 @@ pub fn run_up(
     let signal = opts.signal;
     let report = sim
         .run(&mut |out: &Output<'_>| {
+            let sample = out.step.is_multiple_of(every);
+            // The exact forces (two cosines) only for a trace sample or where a bound from the
+            // sweep's stiffness says they could raise the block's maxima, as the running
+            // summary does: the maxima are those of every step's forces, to the bit.
+            let could_rise = out
+                .mesh_force_bounds_n()
+                .is_none_or(|b| b[0] > block_max[0] || b[1] > block_max[1]);
+            if !(sample || could_rise) {
+                return if stop.load(Ordering::Relaxed) {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                };
+            }
             let f = out.mesh_forces_n();
             block_max = [block_max[0].max(f[0]), block_max[1].max(f[1])];
-            if out.step.is_multiple_of(every) {
+            if sample {
                 trace.signal.push(signal.value(out));
                 trace.mesh_force_n.push(f);
                 trace.contact.push(out.contacts());
