@@ -437,7 +437,8 @@ impl Excitation {
 
 /// Produces the stage terms at τ_n, τ_n + h/2 and τ_n + h for n = 0, 1, ... by rotating phasors;
 /// every 64 steps they are evaluated exactly again, so the result stays within 1e-13 of
-/// [`Excitation::at`] (2e-13 on a speed ramp, whose mesh phasors turn by a [`Chirp`]).
+/// [`Excitation::at`] (2e-13 on a speed ramp, whose mesh phasors turn by a rotation that itself
+/// turns).
 ///
 /// When both interference amplitudes are 0 (the built-in designs), its two phasors are not
 /// rotated at all and the force is exactly 0: 5 of the 7 rotations instead of 7.
