@@ -83,9 +83,9 @@ impl Model {
 
     /// Upper bounds on [`Model::mesh_forces_n`] of `state` given mesh stiffness factors
     /// `k_mesh` within 1e-9 of [`super::Excitation::mesh_stiffness_bound`] of the exact ones
-    /// (a phasor sweep's are within 1e-13), without trigonometry: the forces of `k_mesh`
-    /// widened by that error times |dead zone| and by 1e-12 of the terms' magnitudes for the
-    /// rounding of both evaluations. A running maximum need evaluate the exact forces only
+    /// (a phasor sweep's are within 1e-13, 2e-13 on a speed ramp), without trigonometry: the
+    /// forces of `k_mesh` widened by that error times |dead zone| and by 1e-12 of the terms'
+    /// magnitudes for the rounding of both evaluations. A running maximum need evaluate the exact forces only
     /// where a bound exceeds it.
     #[inline]
     pub fn mesh_force_bounds_n(&self, state: &ReducedState, k_mesh: [f64; 2]) -> [f64; 2] {
