@@ -7,7 +7,7 @@ use std::sync::atomic::AtomicBool;
 use crate::common::cli::{geardyn, geardyn_ok};
 use geardyn::analysis::receptance::linear_mesh_amplitudes_m;
 use geardyn::analysis::spectrum::{amplitude_spectrum, fourier_component};
-use geardyn::analysis::study::{Variation, run_study, study_cases, vary_design};
+use geardyn::analysis::study::{StudyCase, Variation, run_study, study_cases, vary_design};
 use geardyn::analysis::sweep::{Direction, Strobe, SweepCurve, SweepOptions, sweep};
 use geardyn::analysis::{BoxMass, compare_box_response};
 use geardyn::design::{Design, Joint};
@@ -442,8 +442,7 @@ fn study_labels_name_what_differs() {
     };
     let cases =
         study_cases(&[ordinary()], &[Joint::Flexible, Joint::Rigid], Some(&v)).expect("cases");
-    let all: Vec<_> = cases.iter().collect();
-    let labels: Vec<String> = cases.iter().map(|c| c.short_label(&all)).collect();
+    let labels = StudyCase::short_labels(&cases);
     assert_eq!(
         labels,
         [
@@ -453,8 +452,7 @@ fn study_labels_name_what_differs() {
             "rigid damping_n_s_per_m=884",
         ]
     );
-    let one = &cases[..1];
-    assert_eq!(one[0].short_label(&[&one[0]]), one[0].label());
+    assert_eq!(StudyCase::short_labels(&cases[..1])[0], cases[0].label());
     let designs = study_cases(
         &[
             ordinary(),
@@ -464,8 +462,7 @@ fn study_labels_name_what_differs() {
         None,
     )
     .expect("cases");
-    let all: Vec<_> = designs.iter().collect();
-    assert_eq!(designs[1].short_label(&all), "lightweight");
+    assert_eq!(StudyCase::short_labels(&designs)[1], "lightweight");
 }
 
 #[test]

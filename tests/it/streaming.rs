@@ -54,6 +54,25 @@ fn streamed_summaries_and_samples_equal_those_of_every_response() {
     }
 }
 
+/// The exact mesh forces of `o` and their bounds from the sweep's stiffness, asserting that
+/// each bound holds (`what` names the run in the message).
+fn forces_and_bounds(o: &Output<'_>, what: &str) -> ([f64; 2], [f64; 2]) {
+    let f = o.mesh_forces_n();
+    let b = o
+        .mesh_force_bounds_n()
+        .expect("an RK4 run has its sweep's stiffness");
+    for j in 0..2 {
+        assert!(
+            b[j] >= f[j],
+            "{what} τ {}: bound {} < force {}",
+            o.tau,
+            b[j],
+            f[j]
+        );
+    }
+    (f, b)
+}
+
 /// The running summary evaluates the mesh forces (two cosines) only where a bound from the
 /// sweep's stiffness says they could raise the maximum. Over whole runs of the law and of a
 /// computed stiffness of 32 harmonics, both joints: the bound holds at every output (else a
@@ -74,18 +93,8 @@ fn the_mesh_force_bound_holds_at_every_output_and_skips_most_of_them() {
         let mut max = [f64::NEG_INFINITY; 2];
         let static_n = sim.model().static_equilibrium().mesh_force_n;
         sim.run(&mut |o: &Output<'_>| {
-            let f = o.mesh_forces_n();
-            let b = o
-                .mesh_force_bounds_n()
-                .expect("an RK4 run has its sweep's stiffness");
+            let (f, b) = forces_and_bounds(o, name);
             for j in 0..2 {
-                assert!(
-                    b[j] >= f[j],
-                    "{name} t {}: bound {} < force {}",
-                    o.t_s(),
-                    b[j],
-                    f[j]
-                );
                 assert!(
                     b[j] - f[j] < 1e-8 * static_n[j].max(f[j].abs()),
                     "{name}: bound {} for {} (static {})",
@@ -141,20 +150,9 @@ fn the_mesh_force_bound_holds_on_a_speed_ramp() {
         )
         .expect("valid");
         let mut outputs = 0u64;
+        let what = format!("ramp, {joint:?}");
         sim.run(&mut |o: &Output<'_>| {
-            let f = o.mesh_forces_n();
-            let b = o
-                .mesh_force_bounds_n()
-                .expect("an RK4 run has its sweep's stiffness");
-            for j in 0..2 {
-                assert!(
-                    b[j] >= f[j],
-                    "{joint:?} τ {}: bound {} < force {}",
-                    o.tau,
-                    b[j],
-                    f[j]
-                );
-            }
+            forces_and_bounds(o, &what);
             outputs += 1;
             ControlFlow::Continue(())
         })

@@ -19,7 +19,7 @@ use crate::RecordError;
 use crate::sink::{self, Sink};
 use geardyn_core::analysis::BoxComparison;
 use geardyn_core::analysis::spectrum::Spectrum;
-use geardyn_core::analysis::study::StudyResult;
+use geardyn_core::analysis::study::{StudyCase, StudyResult};
 use geardyn_core::analysis::sweep::{Direction, PointSeries, Strobe, SweepCurve};
 use geardyn_core::model::Dof;
 
@@ -81,15 +81,14 @@ pub fn write_study(
     let root =
         Horizontal::new([Grid::new(views).into(), notes_view()]).with_column_shares([3.0, 1.0]);
     let rec = sink::open(sink, title, panels(Blueprint::new(root), "sim_time"))?;
-    let cases: Vec<_> = results.iter().map(|r| &r.case).collect();
-    for (i, r) in results.iter().enumerate() {
+    let labels = StudyCase::short_labels(results.iter().map(|r| &r.case));
+    for (i, (r, label)) in results.iter().zip(&labels).enumerate() {
         let root = study_case_path(r);
         let color = ramp_color(i, results.len());
-        let label = r.case.short_label(&cases);
         for dof in Dof::ALL {
             let path = format!("{root}/{dof}");
             let points = r.series_of(dof);
-            style(&rec, &path, &label, color)?;
+            style(&rec, &path, label, color)?;
             rec.send_columns(
                 path,
                 [

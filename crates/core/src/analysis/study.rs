@@ -272,11 +272,11 @@ impl StudyCase {
         }
     }
 
-    /// The words of [`StudyCase::label`] that tell this case from the others of `cases`
+    /// Each case's words of [`StudyCase::label`] that tell it from the others of `cases`
     /// (design, joint, the key's last part `=` the value; the whole label when nothing
-    /// differs): a legend of eight cases
-    /// then reads `damping_n_s_per_m=1000` rather than the design, joint and key eight times.
-    pub fn short_label(&self, cases: &[&StudyCase]) -> String {
+    /// differs): a legend of eight cases then reads `damping_n_s_per_m=1000` rather than the
+    /// design, joint and key eight times. Which words differ is found once for all cases.
+    pub fn short_labels<'c>(cases: impl IntoIterator<Item = &'c StudyCase>) -> Vec<String> {
         let words = |c: &StudyCase| -> [String; 3] {
             [
                 c.base_name.clone(),
@@ -287,21 +287,26 @@ impl StudyCase {
                 }),
             ]
         };
-        let mine = words(self);
+        let cases: Vec<&StudyCase> = cases.into_iter().collect();
         let all: Vec<[String; 3]> = cases.iter().map(|c| words(c)).collect();
-        let differs: Vec<&String> = (0..3)
-            .filter(|&i| all.iter().any(|w| w[i] != mine[i]))
-            .map(|i| &mine[i])
+        let differs: Vec<usize> = (0..3)
+            .filter(|&i| all.iter().any(|w| w[i] != all[0][i]))
             .collect();
-        if differs.is_empty() {
-            self.label()
-        } else {
-            differs
-                .into_iter()
-                .map(String::as_str)
-                .collect::<Vec<_>>()
-                .join(" ")
-        }
+        cases
+            .iter()
+            .zip(&all)
+            .map(|(c, w)| {
+                if differs.is_empty() {
+                    c.label()
+                } else {
+                    differs
+                        .iter()
+                        .map(|&i| w[i].as_str())
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                }
+            })
+            .collect()
     }
 
     /// Entity path parts: design, joint, then the key and the value's tag.

@@ -113,21 +113,7 @@ impl Envelope {
         let bucket_outputs = sim
             .series_stride()
             .max(sim.output_count().div_ceil(max_buckets.max(1)));
-        Self {
-            signals: Signals::Displacements,
-            ..Self::with_bucket(&[], bucket_outputs)
-        }
-        .sized()
-    }
-
-    /// The per-signal buffers sized for the signals.
-    fn sized(mut self) -> Self {
-        let n = self.signals.len();
-        self.lo = vec![Point::default(); n];
-        self.hi = vec![Point::default(); n];
-        self.values = vec![0.0; n];
-        self.points = vec![SignalPoints::default(); n];
-        self
+        Self::of_signals(Signals::Displacements, bucket_outputs)
     }
 
     /// The envelope of `signals` over a run of `sim` in at most [`MAX_BUCKETS`] buckets
@@ -148,17 +134,24 @@ impl Envelope {
     /// The envelope of `signals` over buckets of `bucket_outputs` outputs (at least one), every
     /// response evaluated exactly.
     pub fn with_bucket(signals: &[SignalFn], bucket_outputs: usize) -> Self {
+        Self::of_signals(Signals::Responses(signals.to_vec()), bucket_outputs)
+    }
+
+    /// The envelope of `signals` over buckets of `bucket_outputs` outputs (at least one), with
+    /// buffers for each signal.
+    fn of_signals(signals: Signals, bucket_outputs: usize) -> Self {
+        let n = signals.len();
         Self {
-            signals: Signals::Responses(signals.to_vec()),
+            signals,
             bucket_outputs: bucket_outputs.max(1) as u64,
             seen: 0,
             spacing_tau: None,
             sweep: None,
-            lo: vec![Point::default(); signals.len()],
-            hi: vec![Point::default(); signals.len()],
+            lo: vec![Point::default(); n],
+            hi: vec![Point::default(); n],
             in_bucket: 0,
-            values: vec![0.0; signals.len()],
-            points: vec![SignalPoints::default(); signals.len()],
+            values: vec![0.0; n],
+            points: vec![SignalPoints::default(); n],
         }
     }
 

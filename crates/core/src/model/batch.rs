@@ -51,7 +51,7 @@ impl Sweeps {
             Sharing::All
         } else if exc
             .iter()
-            .all(|e| e.interference_on() && e.same_gear_terms(first))
+            .all(|e| e.has_interference() && e.same_gear_terms(first))
         {
             Sharing::Gear(InterferenceLanes::new(exc, tau0[0], h[0]))
         } else {
@@ -198,6 +198,43 @@ mod tests {
         .collect()
     }
 
+    /// Steps `batch` and each run of `group` alone through `path` (run r from `tau0[r]` and
+    /// `y0[r]` with step `h[r]`) side by side for `steps` steps, asserting at every step that
+    /// lane r holds run r's state to the bit; `also(batch, r)` checks more of each lane after
+    /// each step. Gives the lanes' states at the end.
+    fn assert_lanes_are_runs_alone(
+        batch: &mut Batch<FlexibleJoint>,
+        group: [&Reduced<FlexibleJoint>; 4],
+        path: StepPath,
+        (tau0, h): ([f64; 4], [f64; 4]),
+        y0: &[[f64; 14]],
+        steps: usize,
+        mut also: impl FnMut(&Batch<FlexibleJoint>, usize),
+    ) -> [[f64; 4]; 14] {
+        let singles: Vec<_> = group
+            .iter()
+            .map(|s| (*s).clone().with_step_path(path).expect("available"))
+            .collect();
+        let mut rks: Vec<_> = (0..4)
+            .map(|i| Rk4::new(&singles[i], tau0[i], y0[i], h[i]))
+            .collect();
+        let mut y: [[f64; 4]; 14] = std::array::from_fn(|i| [0, 1, 2, 3].map(|r| y0[r][i]));
+        for step in 0..steps {
+            batch.step(&mut y);
+            for (r, rk) in rks.iter_mut().enumerate() {
+                rk.step();
+                let lane: [u64; 14] = std::array::from_fn(|i| y[i][r].to_bits());
+                assert_eq!(
+                    lane,
+                    rk.state().map(f64::to_bits),
+                    "{path:?}, lane {r}, step {step}"
+                );
+                also(batch, r);
+            }
+        }
+        y
+    }
+
     /// Every lane of a batch is, bit for bit at every step, the run of its system alone, on
     /// every step path, for four different systems with different steps and starts and for
     /// four runs of one system (one shared sweep) that differ only in their start.
@@ -231,26 +268,15 @@ mod tests {
                     .with_step_path(path)
                     .expect("an available path");
                 assert_eq!(batch.shares_sweep(), shared);
-                let singles: Vec<_> = group
-                    .iter()
-                    .map(|s| (*s).clone().with_step_path(path).expect("available"))
-                    .collect();
-                let mut rks: Vec<_> = (0..4)
-                    .map(|i| Rk4::new(&singles[i], tau0[i], y0[i], h[i]))
-                    .collect();
-                let mut y: [[f64; 4]; 14] = std::array::from_fn(|i| [0, 1, 2, 3].map(|r| y0[r][i]));
-                for step in 0..6000 {
-                    batch.step(&mut y);
-                    for (r, rk) in rks.iter_mut().enumerate() {
-                        rk.step();
-                        let lane: [u64; 14] = std::array::from_fn(|i| y[i][r].to_bits());
-                        assert_eq!(
-                            lane,
-                            rk.state().map(f64::to_bits),
-                            "{path:?}, shared {shared}, lane {r}, step {step}"
-                        );
-                    }
-                }
+                let y = assert_lanes_are_runs_alone(
+                    &mut batch,
+                    group,
+                    path,
+                    (tau0, h),
+                    &y0,
+                    6000,
+                    |_, _| {},
+                );
                 // The runs moved: a test of a batch that stays put would prove nothing.
                 assert!(y[7][0] != y0[0][7] && y[0][3] != y0[3][0]);
             }
@@ -264,15 +290,15 @@ mod tests {
     #[test]
     fn cells_that_differ_in_interference_share_the_gear_terms_bit_for_bit() {
         let d = Design::builtin("ordinary").expect("a built-in design");
-        let cell = |i: usize, joint: Joint| {
+        let cell = |i: usize| {
             let mut p = d.params().clone();
             p.interference.low_amplitude_n = 700.0 + 300.0 * i as f64;
             p.interference.low_frequency_rad_s = 450.0 + 120.0 * i as f64;
             p.interference.high_amplitude_n = if i == 2 { 0.0 } else { 900.0 };
             p.interference.high_frequency_rad_s = 7000.0 + 1300.0 * i as f64;
-            Model::new(&p, joint, None)
+            Model::new(&p, Joint::Flexible, None)
         };
-        let models: Vec<_> = (0..4).map(|i| cell(i, Joint::Flexible)).collect();
+        let models: Vec<_> = (0..4).map(cell).collect();
         let systems: Vec<_> = models.iter().map(Model::flexible).collect();
         let group = [&systems[0], &systems[1], &systems[2], &systems[3]];
         let h = 0.0093;
@@ -285,38 +311,26 @@ mod tests {
                 .with_step_path(path)
                 .expect("an available path");
             assert!(batch.shares_gear_terms() && !batch.shares_sweep());
-            let mut rks: Vec<_> = (0..4)
-                .map(|i| {
-                    let single = group[i].clone().with_step_path(path).expect("available");
-                    (single, y0[i])
-                })
-                .collect();
-            let mut rk4s: Vec<_> = rks
-                .iter_mut()
-                .map(|(s, y)| Rk4::new(&*s, 0.25, *y, h))
-                .collect();
             let mut own: Vec<_> = group
                 .iter()
                 .map(|s| s.excitation().sweep(0.25, h))
                 .collect();
-            let mut y: [[f64; 4]; 14] = std::array::from_fn(|i| [0, 1, 2, 3].map(|r| y0[r][i]));
-            for step in 0..1000 {
-                batch.step(&mut y);
-                for (r, rk) in rk4s.iter_mut().enumerate() {
-                    rk.step();
-                    let lane: [u64; 14] = std::array::from_fn(|i| y[i][r].to_bits());
-                    assert_eq!(
-                        lane,
-                        rk.state().map(f64::to_bits),
-                        "{path:?}, lane {r}, step {step}"
-                    );
+            // Each lane's mesh stiffness is its own sweep's, step by step.
+            let y = assert_lanes_are_runs_alone(
+                &mut batch,
+                group,
+                path,
+                ([0.25; 4], [h; 4]),
+                &y0,
+                1000,
+                |batch, r| {
                     own[r].next_step();
                     assert_eq!(
                         batch.mesh_stiffness_now(r).map(f64::to_bits),
                         StageSweep::now(&own[r]).k_mesh.map(f64::to_bits)
                     );
-                }
-            }
+                },
+            );
             // The interference moved the box differently in each lane.
             assert!(y[5][0] != y[5][1] && y[5][1] != y[5][3]);
         }

@@ -224,7 +224,7 @@ impl Excitation {
     }
 
     /// Whether the interference force is on (either amplitude nonzero).
-    fn has_interference(&self) -> bool {
+    pub(crate) fn has_interference(&self) -> bool {
         self.f_int != [0.0, 0.0]
     }
 
@@ -393,11 +393,6 @@ impl Excitation {
     /// Whether `other` has the same terms as this but for the interference, bit for bit.
     pub(crate) fn same_gear_terms(&self, other: &Self) -> bool {
         self.gear_bits() == other.gear_bits()
-    }
-
-    /// Whether the interference force is on (either amplitude nonzero).
-    pub(crate) fn interference_on(&self) -> bool {
-        self.has_interference()
     }
 
     /// These terms with the interference off.
