@@ -3,8 +3,8 @@
 #   - ns per RK4 step (flexible 14 states, rigid 12) and the time of a 0.005 s DOPRI5 run, from
 #     the criterion bench `step`; the step also as the fastest of 300 batches (example
 #     `step_timing`), which moves less with the load of a shared machine, and the compiled copy
-#     of the step this CPU runs (`StepPath`: fma or portable, the same bits), and the step with
-#     the computed mesh stiffness at 1, 8, 32 and 64 harmonics,
+#     of the step this CPU runs (`StepPath`: avx512, fma or portable, the same bits), and the
+#     step with the computed mesh stiffness at 1, 8, 32 and 64 harmonics,
 #   - simulated seconds per wall second: `simulate` 0.05 s (samples kept for its recording) and
 #     summaries only (RK4 0.5 s, DOPRI5 0.25 s); the wall time of `simulate` 0.01 / 0.05 / 0.25 s,
 #   - size (MB) and time (s) of writing a `compare` recording,

@@ -3,6 +3,8 @@
 # the fused step's copies in tests/it/step_reference.rs) on emulated CPUs: a Nehalem (x86-64
 # without FMA: the portable copy of the step, software fma) and a Haswell (FMA), under
 # qemu-user. The same hashes on both, and natively, are what "the same bits on any CPU" means.
+# qemu-user has no AVX-512, so the AVX-512 copy of the step is checked natively only (on a CPU
+# that has it, `cargo test` compares every copy it can run).
 # Needs qemu-user (Debian: apt-get install qemu-user). Takes a few minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -167,8 +167,9 @@ fn assert_same_bits<const N: usize>(name: &str, run: &[[f64; N]], reference: &[[
     }
 }
 
-/// The multiply-adds are rounded once on every path, so the hardware copy (FMA) gives
-/// the bits of the portable one (`f64::mul_add`), over start-up impacts and phasor re-seeds. A
+/// The multiply-adds are rounded once on every path, so the hardware copies (FMA, and AVX-512
+/// with its 32 registers) give the bits of the portable one (`f64::mul_add`), over start-up
+/// impacts and phasor re-seeds. A
 /// path this CPU lacks is reported and skipped; the portable one runs everywhere. On a CPU with
 /// FMA the portable copy's `fma` calls run the instruction too (compiler-builtins picks it), so
 /// this checks that both copies do the same operations in the same order; the software `fma` of

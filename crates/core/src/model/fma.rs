@@ -27,6 +27,11 @@ use super::pair::{F2, F4Portable, P2};
 /// state and stage terms.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum StepPath {
+    /// x86-64 with AVX-512 (F and VL) besides FMA and AVX: the code of [`StepPath::Fma`], with
+    /// the same instructions on the same register widths, but 32 vector registers instead of
+    /// 16, so that fewer of the step's live values go through the stack (every Intel server
+    /// core since Skylake-SP, 2017; every AMD core since Zen 4, 2022).
+    Avx512,
     /// x86-64 with FMA and AVX (every Intel core since Haswell, 2013; every AMD core since
     /// Piledriver, 2012).
     Fma,
@@ -39,7 +44,7 @@ pub enum StepPath {
 
 impl StepPath {
     /// Every path, fastest first.
-    pub const ALL: [StepPath; 2] = [StepPath::Fma, StepPath::Portable];
+    pub const ALL: [StepPath; 3] = [StepPath::Avx512, StepPath::Fma, StepPath::Portable];
 
     /// The fastest path this CPU can run.
     pub fn detected() -> StepPath {
@@ -57,6 +62,7 @@ impl StepPath {
     /// A short name, for reports.
     pub fn name(self) -> &'static str {
         match self {
+            StepPath::Avx512 => "avx512",
             StepPath::Fma => "fma",
             StepPath::Portable => "portable",
         }
@@ -374,6 +380,8 @@ pub(crate) struct Dispatch(Kind);
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Kind {
     #[cfg(target_arch = "x86_64")]
+    Avx512(Hardware),
+    #[cfg(target_arch = "x86_64")]
     Fma(Hardware),
     Portable,
 }
@@ -381,19 +389,32 @@ enum Kind {
 impl Dispatch {
     /// The fastest path of this CPU.
     pub(crate) fn detect() -> Self {
-        Dispatch::new(StepPath::Fma).unwrap_or(Dispatch(Kind::Portable))
+        StepPath::ALL
+            .into_iter()
+            .find_map(Dispatch::new)
+            .unwrap_or(Dispatch(Kind::Portable))
     }
 
     /// `path`, if this CPU can run it.
     pub(crate) fn new(path: StepPath) -> Option<Self> {
+        #[cfg(target_arch = "x86_64")]
+        // Rust's `fma` feature implies `avx`, so the copy may use AVX too: check both.
+        let fma = || {
+            std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx")
+        };
         match path {
             #[cfg(target_arch = "x86_64")]
-            // Rust's `fma` feature implies `avx`, so the copy may use AVX too: check both.
-            StepPath::Fma => (std::arch::is_x86_feature_detected!("fma")
-                && std::arch::is_x86_feature_detected!("avx"))
-            .then_some(Dispatch(Kind::Fma(Hardware(())))),
+            // `avx512f` implies FMA and AVX2; VL gives the 128- and 256-bit instructions the
+            // upper 16 registers.
+            StepPath::Avx512 => (fma()
+                && std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl"))
+            .then_some(Dispatch(Kind::Avx512(Hardware(())))),
+            #[cfg(target_arch = "x86_64")]
+            StepPath::Fma => fma().then_some(Dispatch(Kind::Fma(Hardware(())))),
             #[cfg(not(target_arch = "x86_64"))]
-            StepPath::Fma => None,
+            StepPath::Avx512 | StepPath::Fma => None,
             StepPath::Portable => Some(Dispatch(Kind::Portable)),
         }
     }
@@ -401,6 +422,8 @@ impl Dispatch {
     /// The path.
     pub(crate) fn path(self) -> StepPath {
         match self.0 {
+            #[cfg(target_arch = "x86_64")]
+            Kind::Avx512(_) => StepPath::Avx512,
             #[cfg(target_arch = "x86_64")]
             Kind::Fma(_) => StepPath::Fma,
             Kind::Portable => StepPath::Portable,
@@ -422,6 +445,10 @@ impl Dispatch {
             // AVX, the features the copy is compiled for (`Dispatch::new`).
             #[cfg(target_arch = "x86_64")]
             Kind::Fma(m) => unsafe { step_fma(s, m, sweep, h, y) },
+            // SAFETY: the variant was made after the CPU reported AVX-512 F and VL besides FMA
+            // and AVX (`Dispatch::new`).
+            #[cfg(target_arch = "x86_64")]
+            Kind::Avx512(m) => unsafe { step_avx512(s, m, sweep, h, y) },
             Kind::Portable => s.fused_step(Portable, sweep, h, y),
         }
     }
@@ -441,6 +468,9 @@ impl Dispatch {
             // SAFETY: as in `Dispatch::step`.
             #[cfg(target_arch = "x86_64")]
             Kind::Fma(m) => unsafe { step4_fma(s, FourFma(m), sweeps, h, y) },
+            // SAFETY: as in `Dispatch::step`.
+            #[cfg(target_arch = "x86_64")]
+            Kind::Avx512(m) => unsafe { step4_avx512(s, FourFma(m), sweeps, h, y) },
             Kind::Portable => s.fused_step4(FourPortable, sweeps, h, y),
         }
     }
@@ -459,10 +489,36 @@ fn step4_fma<const N: usize, S: FusedStep4<N>>(
     s.fused_step4(a, sweeps, h, y);
 }
 
+/// The batched step compiled with AVX-512 F and VL too: the same instructions, 32 registers.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma,avx2,avx512f,avx512vl")]
+fn step4_avx512<const N: usize, S: FusedStep4<N>>(
+    s: &S,
+    a: FourFma,
+    sweeps: &mut S::Sweeps,
+    h: [f64; 4],
+    y: &mut [[f64; 4]; N],
+) {
+    s.fused_step4(a, sweeps, h, y);
+}
+
 /// The step compiled with FMA (and the AVX it implies).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "fma")]
 fn step_fma<const N: usize, S: FusedStep<N>>(
+    s: &S,
+    m: Hardware,
+    sweep: &mut PhasorSweep,
+    h: f64,
+    y: &mut [f64; N],
+) {
+    s.fused_step(m, sweep, h, y);
+}
+
+/// The step compiled with AVX-512 F and VL too: the same instructions, 32 registers.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma,avx2,avx512f,avx512vl")]
+fn step_avx512<const N: usize, S: FusedStep<N>>(
     s: &S,
     m: Hardware,
     sweep: &mut PhasorSweep,
