@@ -106,6 +106,7 @@ pub fn write_shard<'a, T: Payload>(
         results: String::new(),
         results_bytes: 0,
         results_fnv1a64: String::new(),
+        results_format: 0,
     };
     let path = geardyn::shards::write_shard(dir, manifest, cases).doing("writing the shard")?;
     println!(

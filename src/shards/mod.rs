@@ -48,6 +48,10 @@ pub struct Manifest {
     pub results_bytes: u64,
     /// Its FNV-1a 64-bit checksum (16 hex digits).
     pub results_fnv1a64: String,
+    /// The layout of its words ([`Payload::FORMAT`]); 0 in manifests written before the
+    /// layout was recorded.
+    #[serde(default)]
+    pub results_format: u32,
 }
 
 /// One computed case: the design's index in the study, the case's index (a map's cell, a
@@ -92,6 +96,25 @@ pub enum ShardFileError {
         found_bytes: u64,
         /// The file's checksum.
         found: String,
+    },
+    /// The results are intact but laid out as another build of geardyn writes them: run that
+    /// shard again with this build.
+    #[error(
+        "{}: written by geardyn {version} in results format {found}, which this build (format \
+         {expected}) does not read; run shard {shard} again with this build",
+        path.display()
+    )]
+    Format {
+        /// The results file.
+        path: PathBuf,
+        /// The shard.
+        shard: Shard,
+        /// The version named in its manifest.
+        version: String,
+        /// Its format (0: before formats were recorded).
+        found: u32,
+        /// This build's.
+        expected: u32,
     },
     /// The folder holds no shard of this command.
     #[error("{}: no {command} shard manifests (NAME.shard-K-of-N.toml) here; run the shards with --out {} first", dir.display(), dir.display())]
@@ -187,6 +210,7 @@ pub fn write_shard<T: Payload>(
     manifest.results = results.clone();
     manifest.results_bytes = bytes.len() as u64;
     manifest.results_fnv1a64 = fnv1a64(&bytes);
+    manifest.results_format = T::FORMAT;
     manifest.cases = cases.len();
     let text = toml::to_string(&manifest).map_err(|e| ShardFileError::Manifest {
         path: dir.join(&results),
@@ -240,6 +264,18 @@ fn read_results<T: Payload>(
     };
     if bytes.len() as u64 != m.results_bytes || found != m.results_fnv1a64 {
         return Err(torn());
+    }
+    if m.results_format != T::FORMAT {
+        return Err(ShardFileError::Format {
+            path: results.clone(),
+            shard: Shard {
+                index: m.shard,
+                count: m.shards,
+            },
+            version: m.geardyn_version.clone(),
+            found: m.results_format,
+            expected: T::FORMAT,
+        });
     }
     let cases = decode(&bytes).ok_or_else(torn)?;
     if cases.len() != m.cases {

@@ -12,6 +12,10 @@ use super::words::{Reader, Words};
 
 /// A case's results as shard words.
 pub trait Payload: Sized {
+    /// The layout of [`Payload::write`]'s words, written into each shard's manifest: raise it
+    /// whenever the layout changes, so that a shard of another layout is refused as such (its
+    /// words would not read as this one's).
+    const FORMAT: u32;
     /// The fewest words one case takes (to refuse a length a file cannot hold).
     const MIN_WORDS: usize;
     /// Writes the case.
@@ -21,6 +25,7 @@ pub trait Payload: Sized {
 }
 
 impl Payload for QCase {
+    const FORMAT: u32 = 1;
     const MIN_WORDS: usize = 1;
 
     fn write(&self, w: &mut Words) {
@@ -110,6 +115,9 @@ fn read_summary(r: &mut Reader<'_>) -> Option<Summary> {
 }
 
 impl Payload for CaseRun {
+    /// 2: the plotted series are the envelope of the seven displacements (1 kept every
+    /// `series_stride`-th state).
+    const FORMAT: u32 = 2;
     const MIN_WORDS: usize = 2 + 35 + 5 + 5 + 7 + 2 + 2 + 7 + 1 + Dof::ALL.len();
 
     fn write(&self, w: &mut Words) {
@@ -159,6 +167,7 @@ impl Payload for CaseRun {
 }
 
 impl Payload for SweepCurve {
+    const FORMAT: u32 = 1;
     const MIN_WORDS: usize = 3;
 
     fn write(&self, w: &mut Words) {

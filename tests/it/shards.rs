@@ -2,8 +2,8 @@
 //! on each array task, then `geardyn merge DIR`. For each command the merged CSV is the
 //! unsharded run's, byte for byte, and the merged recording holds the same data, for N = 1, 3
 //! and 7 shards of case counts that 3 and 7 do not divide; `--shard auto` reads the
-//! scheduler's variables; a missing, doubled, foreign or torn shard is refused with exit 2 and
-//! nothing written; `--resume` skips a complete shard. (A real Slurm runs the shipped array
+//! scheduler's variables; a missing, doubled, foreign, torn or old-format shard is refused with
+//! exit 2 and nothing written; `--resume` skips a complete shard. (A real Slurm runs the shipped array
 //! job: scripts/slurm-test.sh.)
 
 use std::collections::BTreeMap;
@@ -249,6 +249,12 @@ fn merge_refuses_what_is_not_one_whole_study() {
     let bin = torn.join("vr-map.shard-3-of-3.bin");
     let bytes = std::fs::read(&bin).expect("the results");
     std::fs::write(&bin, &bytes[..bytes.len() / 2]).expect("torn");
+    // Intact results of another layout (a manifest from before the format was recorded).
+    let old = copy("old-format");
+    let manifest = old.join("vr-map.shard-2-of-3.toml");
+    let text = std::fs::read_to_string(&manifest).expect("the manifest");
+    assert!(text.contains("results_format = 1"), "{text}");
+    std::fs::write(&manifest, text.replace("results_format = 1\n", "")).expect("rewritten");
     let foreign = copy("foreign");
     std::fs::remove_file(foreign.join("vr-map.shard-3-of-3.toml")).expect("removed");
     let mut args = BASE.to_vec();
@@ -259,6 +265,10 @@ fn merge_refuses_what_is_not_one_whole_study() {
         (&missing, "shards 2 of 3 are missing"),
         (&twice, "shard 1 is there twice"),
         (&torn, "torn or changed"),
+        (
+            &old,
+            "in results format 0, which this build (format 1) does not read; run shard 2",
+        ),
         (&foreign, "another study"),
     ] {
         let csv = dir.join("merged.csv");
