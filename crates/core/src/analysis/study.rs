@@ -442,15 +442,26 @@ struct SwingUntil {
     until_s: f64,
     lo: [f64; 7],
     hi: [f64; 7],
+    /// Whether an output has reached `until_s`.
+    done: bool,
 }
 
 impl Observer for SwingUntil {
+    #[inline]
     fn observe(&mut self, o: &Output<'_>) -> ControlFlow<()> {
+        // Times only grow in a run: past `until_s` nothing more counts (and no more divisions).
+        if self.done {
+            return ControlFlow::Continue(());
+        }
         if o.t_s() < self.until_s {
+            // Compare-selects: for numbers the same as `f64::min`/`max`, and like them they
+            // keep the extreme when a value is NaN.
             for (i, v) in o.displacements_m().into_iter().enumerate() {
-                self.lo[i] = self.lo[i].min(v);
-                self.hi[i] = self.hi[i].max(v);
+                self.lo[i] = if v < self.lo[i] { v } else { self.lo[i] };
+                self.hi[i] = if v > self.hi[i] { v } else { self.hi[i] };
             }
+        } else {
+            self.done = true;
         }
         ControlFlow::Continue(())
     }
@@ -492,6 +503,7 @@ fn observers_of<'s>(
             until_s: 0.5 * sim.duration_s(),
             lo: [f64::INFINITY; 7],
             hi: [f64::NEG_INFINITY; 7],
+            done: false,
         },
         Envelope::of_displacements(sim, MAX_PLOT_BUCKETS),
         StopFlag(stop),

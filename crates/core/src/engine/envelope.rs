@@ -41,19 +41,20 @@ impl SignalPoints {
         self.values.is_empty()
     }
 
-    fn push(&mut self, p: Point) {
-        self.t_s.push(p.t_s);
+    fn push(&mut self, p: Point, omega_n_rad_s: f64) {
+        // The division of `Output::t_s` and `Response::t_s`, so the same bits.
+        self.t_s.push(p.tau / omega_n_rad_s);
         self.tau.push(p.tau);
         self.values.push(p.value);
     }
 }
 
-/// One kept extremum: the output's index in the run (it orders a bucket's two points), its
-/// times and the value.
+/// One kept extremum: the output's index in the run (it orders a bucket's two points), its τ
+/// and the value (its time in seconds, τ/ω_n, is divided out when the bucket is closed, not at
+/// every output).
 #[derive(Debug, Clone, Copy, Default)]
 struct Point {
     index: u64,
-    t_s: f64,
     tau: f64,
     value: f64,
 }
@@ -71,6 +72,8 @@ pub struct Envelope {
     seen: u64,
     /// The outputs' spacing in τ, when the sweep may be used.
     spacing_tau: Option<f64>,
+    /// The run's ω_n (rad/s), from its first output: t = τ/ω_n.
+    omega_n_rad_s: f64,
     /// The sweep over the outputs, from the first one.
     sweep: Option<(f64, PhasorSweep)>,
     /// The current bucket's minimum and maximum per signal (meaningless before its first
@@ -146,6 +149,7 @@ impl Envelope {
             bucket_outputs: bucket_outputs.max(1) as u64,
             seen: 0,
             spacing_tau: None,
+            omega_n_rad_s: f64::NAN,
             sweep: None,
             lo: vec![Point::default(); n],
             hi: vec![Point::default(); n],
@@ -207,9 +211,9 @@ impl Envelope {
             } else {
                 (hi, lo)
             };
-            points.push(*first);
+            points.push(*first, self.omega_n_rad_s);
             if second.index != first.index {
-                points.push(*second);
+                points.push(*second, self.omega_n_rad_s);
             }
         }
         self.in_bucket = 0;
@@ -222,22 +226,24 @@ impl Observer for Envelope {
         if self.in_bucket == self.bucket_outputs {
             self.flush();
         }
-        let (t_s, tau) = match &self.signals {
+        if self.seen == 0 {
+            self.omega_n_rad_s = out.scales.omega_n_rad_s;
+        }
+        let tau = match &self.signals {
             Signals::Displacements => {
                 self.values.copy_from_slice(&out.displacements_m());
-                (out.t_s(), out.tau)
+                out.tau
             }
             Signals::Responses(signals) => {
                 let r = Self::response(&mut self.sweep, &mut self.spacing_tau, self.seen, out);
                 for (v, signal) in self.values.iter_mut().zip(signals) {
                     *v = signal(&r);
                 }
-                (r.t_s, r.tau)
+                r.tau
             }
         };
         let here = |value| Point {
             index: self.seen,
-            t_s,
             tau,
             value,
         };
