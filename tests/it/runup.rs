@@ -335,7 +335,7 @@ fn settling_ratio_criterion_for_one_oscillator() {
 #[test]
 fn runup_command_writes_its_csv_and_recording() {
     use crate::common::cli::{geardyn_ok, path_str};
-    use crate::common::rrd::{RawFile, has_component};
+    use crate::common::rrd::{RawFile, has_component, positions_2d};
     let dir = tempfile::tempdir().expect("a temporary folder");
     let (csv, rrd) = (dir.path().join("ru.csv"), dir.path().join("ru.rrd"));
     let out = geardyn_ok(&[
@@ -391,6 +391,25 @@ fn runup_command_writes_its_csv_and_recording() {
                 .is_some()
         );
         assert!(rec.temporal_rows(&format!("/{d}/waterfall/cursor")) > 10);
+        // The orders' labels do not cover each other: each is a row (18 px) apart from every
+        // other near it (a label is about 110 px wide), wherever their rays leave the chart.
+        let labels: Vec<[f32; 2]> = ["mesh1_1x", "mesh1_2x", "mesh2_1x", "mesh2_2x"]
+            .iter()
+            .flat_map(|k| {
+                rec.chunks_of(&format!("/{d}/waterfall/orders/{k}/label"))
+                    .flat_map(positions_2d)
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        assert_eq!(labels.len(), 4, "{d}: one label per order");
+        for (i, a) in labels.iter().enumerate() {
+            for b in &labels[i + 1..] {
+                assert!(
+                    (a[0] - b[0]).abs() > 110.0 || (a[1] - b[1]).abs() > 18.0,
+                    "{d}: order labels at {a:?} and {b:?} overlap"
+                );
+            }
+        }
         // Both built-in designs vary their bearings' stiffness at fixed frequencies.
         assert!(
             rec.chunks_of(&format!("/{d}/waterfall/bearings/bearing_2"))

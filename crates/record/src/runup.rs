@@ -248,14 +248,28 @@ pub(crate) fn log_waterfall(
     )?;
 
     // The orders: rays from the origin of the (frequency, speed) plane, clipped to the chart.
-    for (k, o) in u.orders.iter().enumerate() {
-        let top = rpm[1].min(o.speed_rpm_at(f_max));
-        if top <= rpm[0] {
-            continue;
-        }
+    // Each label sits on its ray inside the chart, right of it, one row lower than the label
+    // of the ray that leaves the chart before it (left to right): at the rays' ends they
+    // would cover each other and the axis title above the chart.
+    let mut ends: Vec<(usize, f64)> = u
+        .orders
+        .iter()
+        .enumerate()
+        .map(|(k, o)| (k, rpm[1].min(o.speed_rpm_at(f_max))))
+        .filter(|(_, top)| *top > rpm[0])
+        .collect();
+    ends.sort_by(|a, b| {
+        let x = |(k, top): (usize, f64)| u.orders[k].frequency_hz(top);
+        x(*a).total_cmp(&x(*b))
+    });
+    for (rank, &(k, top)) in ends.iter().enumerate() {
+        let o = &u.orders[k];
         let [cr, cg, cb] = ORDER_RGB[k % ORDER_RGB.len()];
         let a = chart.at(o.frequency_hz(rpm[0]), rpm[0]);
         let b = chart.at(o.frequency_hz(top), top);
+        let label_rpm = (top - ORDER_LABEL_ROW * (rank + 1) as f64 * (rpm[1] - rpm[0]))
+            .max(rpm[0] + 0.5 * ORDER_LABEL_ROW * (rpm[1] - rpm[0]));
+        let label = chart.at(o.frequency_hz(label_rpm), label_rpm);
         at.log(
             rec,
             format!("{root}/orders/{}", o.key),
@@ -266,7 +280,7 @@ pub(crate) fn log_waterfall(
         at.log(
             rec,
             format!("{root}/orders/{}/label", o.key),
-            &rerun::Points2D::new([[b[0], b[1] - 10.0]])
+            &rerun::Points2D::new([[label[0] + 8.0, label[1]]])
                 .with_radii([rerun::Radius::new_ui_points(0.01)])
                 .with_colors([rerun::Color::from_rgb(cr, cg, cb)])
                 .with_labels([o.key])
@@ -279,8 +293,13 @@ pub(crate) fn log_waterfall(
     let mut labels = Vec::new();
     for m in u.campbell.modes.iter().filter(|m| m.frequency_hz <= f_max) {
         let top = chart.at(m.frequency_hz, rpm[1]);
-        strips.push(vec![chart.at(m.frequency_hz, rpm[0]), top]);
-        label_pos.push([top[0] + 4.0, top[1] + 12.0 + 14.0 * (m.number % 2) as f32]);
+        let bottom = chart.at(m.frequency_hz, rpm[0]);
+        strips.push(vec![bottom, top]);
+        // At the bottom, the top rows being the orders' labels'.
+        label_pos.push([
+            bottom[0] + 4.0,
+            bottom[1] - 30.0 - 16.0 * (m.number % 2) as f32,
+        ]);
         labels.push(format!("mode {}", m.number));
     }
     at.log(
@@ -300,13 +319,15 @@ pub(crate) fn log_waterfall(
             .with_show_labels(true),
     )?;
     // The bearings' stiffness variation: fixed frequencies, vertical lines (orange).
-    for (name, f) in u
+    for (i, (name, f)) in u
         .campbell
         .bearing_frequency_hz
         .iter()
         .filter(|(_, f)| *f <= f_max)
+        .enumerate()
     {
         let top = chart.at(*f, rpm[1]);
+        let bottom = chart.at(*f, rpm[0]);
         at.log(
             rec,
             format!("{root}/bearings/{}", name.replace(' ', "_")),
@@ -317,7 +338,8 @@ pub(crate) fn log_waterfall(
         at.log(
             rec,
             format!("{root}/bearings/{}/label", name.replace(' ', "_")),
-            &rerun::Points2D::new([[top[0] + 4.0, top[1] + 40.0]])
+            // Above the modes' two rows at the bottom.
+            &rerun::Points2D::new([[bottom[0] + 4.0, bottom[1] - 62.0 - 16.0 * (i % 2) as f32]])
                 .with_radii([rerun::Radius::new_ui_points(0.01)])
                 .with_colors([rerun::Color::from_rgb(240, 160, 40)])
                 .with_labels([name.clone()])
@@ -355,6 +377,9 @@ pub(crate) fn log_waterfall(
     rec.reset_time();
     Ok(())
 }
+
+/// The rows of the waterfall's order labels, as a fraction of the speed range.
+const ORDER_LABEL_ROW: f64 = 0.09;
 
 /// The order tracks' unit scale: µm for displacements, N for forces.
 fn amplitude_scale(u: &RunUp) -> (f64, &'static str) {
