@@ -3,20 +3,22 @@
 //! minimum is the steadiest estimate of the undisturbed cost (criterion's estimate, in
 //! `cargo bench --bench step`, is a mean and moves with the load).
 //!
-//! It times every compiled copy of the fused step this CPU can run (`StepPath`: FMA and
-//! portable; both give the same bits), batch by batch in turn so that they see the same load.
-//! The first line per joint is the path a model takes by default. Then the flexible step of
+//! It times every compiled copy of the fused step this CPU can run (`StepPath`: AVX-512,
+//! FMA and portable; all give the same bits), batch by batch in turn so that they see the same
+//! load. The first line per joint is the path a model takes by default. Then the flexible step of
 //! `ordinary-geometric`, whose mesh stiffness is a Fourier series of 1 to 64 harmonics. Last,
 //! a whole summaries-only run (`engine::collect`: the amplitude summary of every step, no
-//! samples) against the bare step, in alternating batches: the cost of the output path.
+//! samples) and a whole run whose observer does nothing, against the bare step, in alternating
+//! batches: the cost of the output path and of the run loop alone.
 //!
 //! Run with `cargo run --release --example step_timing`.
 
 use std::hint::black_box;
+use std::ops::ControlFlow;
 use std::time::Instant;
 
 use geardyn::design::{Design, Joint};
-use geardyn::engine::{Horizon, SimOptions, Simulation, collect};
+use geardyn::engine::{Horizon, Output, SimOptions, Simulation, collect};
 use geardyn::model::{Batch, FlexibleJoint, InitialCondition, Model, StepPath};
 use geardyn::solver::{Integrator, OdeSystem, Rk4};
 
@@ -58,13 +60,16 @@ fn min_ns_per_batch_step(mut batches: Vec<Batch<FlexibleJoint>>, y0: [[f64; 4]; 
     best
 }
 
-/// The fastest of `BATCHES` batches, in ns per step, of the bare default step and of a whole
-/// summaries-only run of `STEPS_PER_BATCH` steps of `sim` (set-up included), taking turns.
-fn min_ns_bare_and_summary(sim: &Simulation) -> anyhow::Result<(f64, f64)> {
+/// The fastest of `BATCHES` batches, in ns per step, of the bare default step, of a whole run
+/// of `STEPS_PER_BATCH` steps of `sim` handing every output to an observer that does nothing
+/// (the run loop's own cost: the divergence check, the output), and of a whole summaries-only
+/// run (set-up included in both), taking turns.
+fn min_ns_bare_loop_and_summary(sim: &Simulation) -> anyhow::Result<[f64; 3]> {
     let sys = sim.model().flexible();
     let y0 = sim.initial().state.0;
     let stop = std::sync::atomic::AtomicBool::new(false);
-    let (mut bare, mut summary) = (f64::INFINITY, f64::INFINITY);
+    let mut best = [f64::INFINITY; 3];
+    let per_step = |start: Instant| start.elapsed().as_secs_f64() * 1e9 / STEPS_PER_BATCH as f64;
     for _ in 0..BATCHES {
         let mut rk = Rk4::new(&sys, 0.0, y0, sim.options().dt_tau);
         let start = Instant::now();
@@ -72,12 +77,18 @@ fn min_ns_bare_and_summary(sim: &Simulation) -> anyhow::Result<(f64, f64)> {
             rk.step();
             black_box(rk.state());
         }
-        bare = bare.min(start.elapsed().as_secs_f64() * 1e9 / STEPS_PER_BATCH as f64);
+        best[0] = best[0].min(per_step(start));
+        let start = Instant::now();
+        black_box(sim.run(&mut |o: &Output<'_>| {
+            black_box(o.step);
+            ControlFlow::Continue(())
+        })?);
+        best[1] = best[1].min(per_step(start));
         let start = Instant::now();
         black_box(collect(sim, None, None, &stop)?);
-        summary = summary.min(start.elapsed().as_secs_f64() * 1e9 / STEPS_PER_BATCH as f64);
+        best[2] = best[2].min(per_step(start));
     }
-    Ok((bare, summary))
+    Ok(best)
 }
 
 fn main() -> anyhow::Result<()> {
@@ -170,12 +181,14 @@ fn main() -> anyhow::Result<()> {
             ..SimOptions::default()
         },
     )?;
-    let (bare, summary) = min_ns_bare_and_summary(&sim)?;
+    let [bare, empty, summary] = min_ns_bare_loop_and_summary(&sim)?;
     println!(
         "summaries-only run, flexible: {summary:.1} ns per step against {bare:.1} ns for the \
-         bare step in the same minutes ({:.2}x; path {})",
+         bare step in the same minutes ({:.2}x; path {}); the run loop with an observer that \
+         does nothing: {empty:.1} ns ({:.2}x)",
         summary / bare,
-        paths[0].name()
+        paths[0].name(),
+        empty / bare
     );
     Ok(())
 }
