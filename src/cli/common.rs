@@ -210,6 +210,31 @@ pub fn finished(runs: &[&Collected]) -> ExitCode {
     }
 }
 
+/// Whether `RERUN` said off ([`take_rerun_switch`]).
+static RERUN_OFF: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Reads Rerun's own switch, `RERUN=off` (or `0`, `false`), as "start no viewer: save the
+/// recording to its file", and takes it out of this process's environment. Left in, it makes
+/// the SDK's internal blueprint streams empty and sending a blueprint then panics (re_sdk
+/// 0.36.3, `blueprint/api.rs:182`): a recording asked for with `--save` would be lost. Called
+/// first thing in `main`, before any thread exists.
+#[allow(unsafe_code)]
+pub fn take_rerun_switch() {
+    let Some(value) = std::env::var_os("RERUN") else {
+        return;
+    };
+    let off = matches!(
+        value.to_string_lossy().to_lowercase().as_str(),
+        "0" | "false" | "off"
+    );
+    RERUN_OFF.store(off, std::sync::atomic::Ordering::Relaxed);
+    if off {
+        // SAFETY: `main` calls this before anything else, so no other thread exists that
+        // could read or write the environment at the same time.
+        unsafe { std::env::remove_var("RERUN") };
+    }
+}
+
 fn rerun_on_path() -> bool {
     std::env::var_os("PATH")
         .is_some_and(|paths| std::env::split_paths(&paths).any(|dir| dir.join("rerun").is_file()))
@@ -293,6 +318,12 @@ impl Recording {
         let path = match (save, default_name) {
             (Some(p), _) => p.clone(),
             (None, None) => return Ok(None),
+            (None, Some(name)) if RERUN_OFF.load(std::sync::atomic::Ordering::Relaxed) => {
+                eprintln!(
+                    "note: RERUN=off: not starting the Rerun viewer; saving to {name} instead"
+                );
+                PathBuf::from(name)
+            }
             (None, Some(name)) => match (rerun_on_path(), display_available()) {
                 (true, true) => {
                     // The default file is claimed now, with the other outputs, so that it

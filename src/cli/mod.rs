@@ -86,6 +86,7 @@ pub enum Command {
 
 /// Parses the arguments, runs the command and turns a failure into its message and exit code.
 pub fn main() -> ExitCode {
+    common::take_rerun_switch();
     quiet_on_closed_stdout();
     let cli = Cli::parse();
     let result = match cli.command {

@@ -1068,6 +1068,57 @@ fn without_a_display_the_default_recording_is_saved_not_sent_to_a_viewer() {
     assert!(!mark.exists(), "a viewer was spawned");
 }
 
+/// Rerun's own switch `RERUN=off` (set for other programs, say) neither loses a recording nor
+/// panics: `--save` writes a whole recording (the SDK alone would panic in its blueprint and
+/// write nothing), and without `--save` no viewer is started (the stand-in would leave a mark,
+/// even with a display) and the default file is saved, with a note.
+#[cfg(unix)]
+#[test]
+fn rerun_off_saves_the_recording_and_starts_no_viewer() {
+    let dir = tempdir();
+    let (bin, mark) = stand_in_rerun(dir.path());
+    let saved = dir.path().join("asked.rrd");
+    for args in [
+        vec![
+            "simulate",
+            "--design",
+            "ordinary",
+            "--duration",
+            DURATION,
+            "--save",
+            crate::common::cli::path_str(&saved),
+        ],
+        vec!["simulate", "--design", "ordinary", "--duration", DURATION],
+    ] {
+        let out = crate::common::cli::command()
+            .args(&args)
+            .current_dir(dir.path())
+            .env("PATH", &bin)
+            .env("DISPLAY", ":97")
+            .env("RERUN", "off")
+            .output()
+            .expect("the geardyn binary starts");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {stderr}");
+        if args.len() == 5 {
+            assert_has(
+                &stderr,
+                "RERUN=off: not starting the Rerun viewer",
+                "the note",
+            );
+        }
+    }
+    assert!(!mark.exists(), "a viewer was spawned");
+    for file in [saved, dir.path().join("geardyn-ordinary.rrd")] {
+        let rec = crate::common::rrd::RawFile::read(&file);
+        assert!(
+            rec.recording().temporal_rows("/ordinary/machine/shaft_1") > 10,
+            "{}: the run's motion",
+            file.display()
+        );
+    }
+}
+
 /// With a display, a viewer that never listens (it could not open its window: no graphics
 /// driver) does not hold the run for ever: after the wait the recording is saved to the
 /// default file, and the note says why. The `rerun` here is a stand-in that leaves a mark and

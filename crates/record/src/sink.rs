@@ -68,7 +68,10 @@ pub(crate) fn open(
     title: &str,
     blueprint: Blueprint,
 ) -> Result<RecordingStream, RecordError> {
+    // Enabled whatever `RERUN` says: a recording asked for is written (the command line
+    // reads `RERUN=off` as "start no viewer").
     let builder = rerun::RecordingStreamBuilder::new(APP_ID)
+        .enabled(true)
         .recording_name(title)
         .with_blueprint(blueprint);
     let rec = match sink {

@@ -9,7 +9,7 @@
 //! not fit 16 registers as scalars; BENCHMARKS.md gives the measured figures). Every operation is lane by lane IEEE
 //! arithmetic, so a pair gives the same bits as the two scalar expressions it replaces.
 //!
-//! One of the two modules allowed `unsafe` (the SIMD intrinsics of the fused step).
+//! One of the two library modules allowed `unsafe` (the SIMD intrinsics of the fused step).
 #![allow(unsafe_code)]
 
 use std::ops::{Add, Mul, Sub};
