@@ -176,6 +176,10 @@ pub fn write_table_csv(out: Option<TextOutput>, table: &Table) -> Result<(), Fai
     Ok(())
 }
 
+/// Whether Ctrl-C was pressed: a recording waiting for a viewer to listen stops waiting and is
+/// saved to its default file.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
 /// Ctrl-C sets the flag; the run stops at its next output and writes what it has.
 pub fn interrupt_flag() -> Arc<AtomicBool> {
     let flag = Arc::new(AtomicBool::new(false));
@@ -183,6 +187,7 @@ pub fn interrupt_flag() -> Arc<AtomicBool> {
     // A second Ctrl-C ends the process at once (no complete file is promised then). Without a
     // handler (one is installed already) Ctrl-C simply ends the process.
     if ctrlc::set_handler(move || {
+        INTERRUPTED.store(true, Ordering::SeqCst);
         if f.swap(true, Ordering::SeqCst) {
             std::process::exit(i32::from(EXIT_INTERRUPTED));
         }
@@ -415,14 +420,18 @@ impl Recording {
             }
             Recording::Viewer { fallback } => {
                 let wait = viewer_wait();
+                let interrupted = || INTERRUPTED.load(Ordering::SeqCst);
                 let why = match Viewer::spawn() {
-                    Ok(viewer) if viewer.listening_within(wait) => {
+                    Ok(viewer) if viewer.listening_within(wait, &interrupted) => {
                         let start = std::time::Instant::now();
                         write(Sink::Viewer(viewer)).doing("sending the recording to the viewer")?;
                         return Ok(Written {
                             seconds: start.elapsed().as_secs_f64(),
                             ..Written::default()
                         });
+                    }
+                    Ok(_) if interrupted() => {
+                        "interrupted while waiting for the Rerun viewer to listen".to_string()
                     }
                     Ok(viewer) => format!(
                         "the Rerun viewer did not start listening on port {} within {} s (it \

@@ -1068,6 +1068,60 @@ fn without_a_display_the_default_recording_is_saved_not_sent_to_a_viewer() {
     assert!(!mark.exists(), "a viewer was spawned");
 }
 
+/// Ctrl-C while the recording waits for a viewer that does not listen ends the wait at once:
+/// the recording is saved to the default file and the note says why (the wait ignored Ctrl-C
+/// for its whole length, and a second Ctrl-C would have ended the process without the file).
+#[cfg(unix)]
+#[test]
+fn ctrl_c_during_the_viewer_wait_saves_the_default_file() {
+    if std::net::TcpStream::connect(("127.0.0.1", 9876)).is_ok() {
+        eprintln!("skipped: a Rerun viewer already listens on this machine's port 9876");
+        return;
+    }
+    let dir = tempdir();
+    let (bin, _) = stand_in_rerun(dir.path());
+    let mut child = crate::common::cli::command()
+        .args(["simulate", "--design", "ordinary", "--duration", DURATION])
+        .current_dir(dir.path())
+        .env("PATH", &bin)
+        .env("DISPLAY", ":97")
+        .env("GEARDYN_VIEWER_WAIT_S", "600")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the geardyn binary starts");
+    // The run takes milliseconds; then the recording waits for the viewer.
+    std::thread::sleep(std::time::Duration::from_secs(3));
+    let status = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(status.success());
+    let start = std::time::Instant::now();
+    while child.try_wait().expect("waits").is_none() {
+        if start.elapsed() > std::time::Duration::from_secs(60) {
+            child.kill().ok();
+            panic!("geardyn still waits for the viewer after Ctrl-C");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let out = child.wait_with_output().expect("the output");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    // 0 when the run had finished before Ctrl-C (the file is whole), 130 if it had not.
+    assert!(matches!(out.status.code(), Some(0 | 130)), "{stderr}");
+    assert_has(
+        &stderr,
+        "interrupted while waiting for the Rerun viewer",
+        "the note",
+    );
+    let saved = dir.path().join("geardyn-ordinary.rrd");
+    let rec = crate::common::rrd::RawFile::read(&saved);
+    assert!(
+        rec.recording().temporal_rows("/ordinary/machine/shaft_1") > 10,
+        "the saved recording holds the run: {stderr}"
+    );
+}
+
 /// Rerun's own switch `RERUN=off` (set for other programs, say) neither loses a recording nor
 /// panics: `--save` writes a whole recording (the SDK alone would panic in its blueprint and
 /// write nothing), and without `--save` no viewer is started (the stand-in would leave a mark,

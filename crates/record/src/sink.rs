@@ -45,14 +45,15 @@ impl Viewer {
     /// its window (no GPU driver, no display) exits at once, and Rerun's gRPC client would
     /// then retry the connection for ever while the recording fills its queue: a caller asks
     /// this before sending, and saves the recording to a file when it says no.
-    pub fn listening_within(&self, timeout: Duration) -> bool {
+    /// `give_up` is asked between attempts (Ctrl-C): when it says yes, the answer is no at once.
+    pub fn listening_within(&self, timeout: Duration, give_up: &dyn Fn() -> bool) -> bool {
         let addr = std::net::SocketAddr::from(([127, 0, 0, 1], self.port));
         let start = Instant::now();
         loop {
             if std::net::TcpStream::connect_timeout(&addr, Duration::from_millis(500)).is_ok() {
                 return true;
             }
-            if start.elapsed() >= timeout {
+            if start.elapsed() >= timeout || give_up() {
                 return false;
             }
             std::thread::sleep(Duration::from_millis(100));
