@@ -215,28 +215,30 @@ pub fn finished(runs: &[&Collected]) -> ExitCode {
     }
 }
 
-/// Whether `RERUN` said off ([`take_rerun_switch`]).
-static RERUN_OFF: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+/// The value of `RERUN` when it said off ([`take_rerun_switch`]).
+static RERUN_OFF: std::sync::OnceLock<String> = std::sync::OnceLock::new();
 
 /// Reads Rerun's own switch, `RERUN=off` (or `0`, `false`), as "start no viewer: save the
 /// recording to its file", and takes it out of this process's environment. Left in, it makes
 /// the SDK's internal blueprint streams empty and sending a blueprint then panics (re_sdk
-/// 0.36.3, `blueprint/api.rs:182`): a recording asked for with `--save` would be lost. Called
-/// first thing in `main`, before any thread exists.
+/// 0.36.3, `blueprint/api.rs:182`; the recording library refuses to record instead): a
+/// recording asked for with `--save` would be lost.
+///
+/// # Safety
+///
+/// No other thread may exist (it could read or write the environment meanwhile): call it first
+/// thing in `main`. The binary's one `unsafe` besides the library's SIMD modules.
 #[allow(unsafe_code)]
-pub fn take_rerun_switch() {
+pub unsafe fn take_rerun_switch() {
     let Some(value) = std::env::var_os("RERUN") else {
         return;
     };
-    let off = matches!(
-        value.to_string_lossy().to_lowercase().as_str(),
-        "0" | "false" | "off"
-    );
-    RERUN_OFF.store(off, std::sync::atomic::Ordering::Relaxed);
-    if off {
-        // SAFETY: `main` calls this before anything else, so no other thread exists that
-        // could read or write the environment at the same time.
+    let value = value.to_string_lossy().into_owned();
+    if matches!(value.to_lowercase().as_str(), "0" | "false" | "off") {
+        // SAFETY: the caller promises that no other thread exists.
         unsafe { std::env::remove_var("RERUN") };
+        // Called once, so the cell is empty; a second call would keep the first value.
+        RERUN_OFF.get_or_init(|| value);
     }
 }
 
@@ -323,9 +325,10 @@ impl Recording {
         let path = match (save, default_name) {
             (Some(p), _) => p.clone(),
             (None, None) => return Ok(None),
-            (None, Some(name)) if RERUN_OFF.load(std::sync::atomic::Ordering::Relaxed) => {
+            (None, Some(name)) if RERUN_OFF.get().is_some() => {
+                let value = RERUN_OFF.get().map_or("off", String::as_str);
                 eprintln!(
-                    "note: RERUN=off: not starting the Rerun viewer; saving to {name} instead"
+                    "note: RERUN={value}: not starting the Rerun viewer; saving to {name} instead"
                 );
                 PathBuf::from(name)
             }

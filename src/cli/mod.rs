@@ -85,8 +85,11 @@ pub enum Command {
 }
 
 /// Parses the arguments, runs the command and turns a failure into its message and exit code.
+#[allow(unsafe_code)]
 pub fn main() -> ExitCode {
-    common::take_rerun_switch();
+    // SAFETY: the first thing the process does: no other thread exists yet (no static
+    // initialisers start any, and clap, Ctrl-C's handler and rayon all come later).
+    unsafe { common::take_rerun_switch() };
     quiet_on_closed_stdout();
     let cli = Cli::parse();
     let result = match cli.command {

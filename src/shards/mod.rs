@@ -4,10 +4,11 @@
 //! A shard writes two files into the study's folder: its results (`NAME.shard-K-of-N.bin`: every
 //! run of every case it computed, each number's exact bits) and then, renamed into place
 //! last, its manifest (`NAME.shard-K-of-N.toml`: the command and its arguments, the study's
-//! key, the design hashes, the geardyn version, K and N, the case count, the results' size and
-//! checksum). A shard is complete when its manifest is there and its results match the
-//! checksum; `--resume` skips the complete ones, and [`read_study`] accepts only a whole study:
-//! shards 1..=N of one study, each once, none torn.
+//! key, the design hashes, the geardyn version, K and N, the case count, the results' size,
+//! checksum and format). A shard is complete when its manifest is there and its results match
+//! the checksum and are in this build's format; `--resume` skips the complete ones, and
+//! [`read_study`] accepts only a whole study: shards 1..=N of one study, each once, none torn,
+//! none in another format.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -100,9 +101,11 @@ pub enum ShardFileError {
     /// The results are intact but laid out as another build of geardyn writes them: run that
     /// shard again with this build.
     #[error(
-        "{}: written by geardyn {version} in results format {found}, which this build (format \
-         {expected}) does not read; run shard {shard} again with this build",
-        path.display()
+        "{}: written by a build of geardyn {version} in {}, which this build (format \
+         {expected}) does not read; run shard {shard} again with this build (--resume redoes \
+         it)",
+        path.display(),
+        if *found == 0 { "a results format from before formats were recorded".to_string() } else { format!("results format {found}") }
     )]
     Format {
         /// The results file.
@@ -312,7 +315,7 @@ pub fn is_complete<T: Payload>(dir: &Path, command: &str, shard: Shard, study: &
 
 /// Reads the whole study of `command` in `dir`: every shard's manifest and results, checked to
 /// be shards 1..=N of one study (the same study key, designs, version and N), each once, none
-/// torn. Returns the first manifest and every case, sorted by design and case.
+/// torn, none in another results format. Returns the first manifest and every case, sorted by design and case.
 pub fn read_study<T: Payload>(
     dir: &Path,
     command: &str,

@@ -267,7 +267,8 @@ fn merge_refuses_what_is_not_one_whole_study() {
         (&torn, "torn or changed"),
         (
             &old,
-            "in results format 0, which this build (format 1) does not read; run shard 2",
+            "in a results format from before formats were recorded, which this build (format 1) \
+             does not read; run shard 2",
         ),
         (&foreign, "another study"),
     ] {

@@ -3,8 +3,8 @@
 //! accelerations summed in another order: a few ulps per step), and against a textbook RK4 over
 //! a closure `rhs(τ, y)` with the exact excitation (no phasors); both within 1e-12 of each
 //! component's largest magnitude over the run. (Measured: ~4e-14 over a whole 0.05 s run.)
-//! And the compiled copies of the fused step (`StepPath`: FMA, portable) against each other,
-//! bit for bit.
+//! And the compiled copies of the fused step (`StepPath`: AVX-512, FMA, portable) against
+//! each other, bit for bit.
 use crate::common::*;
 use geardyn::design::Joint;
 use geardyn::model::{InitialCondition, Model, StepPath};
@@ -169,10 +169,10 @@ fn assert_same_bits<const N: usize>(name: &str, run: &[[f64; N]], reference: &[[
 
 /// The multiply-adds are rounded once on every path, so the hardware copies (FMA, and AVX-512
 /// with its 32 registers) give the bits of the portable one (`f64::mul_add`), over start-up
-/// impacts and phasor re-seeds. A
-/// path this CPU lacks is reported and skipped; the portable one runs everywhere. On a CPU with
-/// FMA the portable copy's `fma` calls run the instruction too (compiler-builtins picks it), so
-/// this checks that both copies do the same operations in the same order; the software `fma` of
+/// impacts and phasor re-seeds. A path this CPU lacks is reported and skipped; the portable one
+/// runs everywhere. On a CPU with FMA the portable copy's `fma` calls run the instruction too
+/// (compiler-builtins picks it), so this checks that the copies do the same operations in the
+/// same order; the software `fma` of
 /// a CPU without FMA was checked by hand to give the same trajectories (qemu-x86_64 -cpu
 /// Nehalem, 20 000-step hashes of every case here).
 #[test]

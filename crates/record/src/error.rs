@@ -26,6 +26,17 @@ pub enum RecordError {
         /// Why the viewer did not take the recording.
         why: String,
     },
+    /// Rerun's switch `RERUN` says off in this process's environment: the Rerun SDK (0.36.3)
+    /// then builds empty blueprints and panics sending them. Unset `RERUN` (or set it on) in
+    /// this process; the `geardyn` command line reads it as "start no viewer" and clears it.
+    #[error(
+        "RERUN={value} is set: the Rerun SDK writes no blueprint then; unset RERUN to write the \
+         recording"
+    )]
+    RerunOff {
+        /// The value found.
+        value: String,
+    },
     /// Flushing to the sink failed (disk full, viewer gone).
     #[error("rerun flush: {0}")]
     Flush(#[from] rerun::sink::SinkFlushError),
@@ -45,6 +56,7 @@ impl Kinded for RecordError {
             RecordError::Rerun(_)
             | RecordError::Spawn(_)
             | RecordError::NoViewer { .. }
+            | RecordError::RerunOff { .. }
             | RecordError::Flush(_)
             | RecordError::Layout { .. } => ErrorKind::Io,
             RecordError::Serialize(_) => ErrorKind::Internal,

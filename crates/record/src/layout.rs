@@ -65,6 +65,7 @@ pub(crate) fn write_blueprint_file(path: &Path, blueprint: &Blueprint) -> Result
     };
     // The blueprint is built in memory through a blueprint stream, whose own (empty) store is
     // left out: the file holds only the layout's store, as one saved from Python does.
+    crate::sink::rerun_on()?;
     let (stream, storage) = rerun::RecordingStreamBuilder::new(APP_ID)
         .enabled(true) // as in `sink::open`
         .blueprint()

@@ -258,17 +258,32 @@ pub(crate) fn log_waterfall(
         .map(|(k, o)| (k, rpm[1].min(o.speed_rpm_at(f_max))))
         .filter(|(_, top)| *top > rpm[0])
         .collect();
+    // In the order they leave the chart: through the top from left to right, then through the
+    // right edge from the top down.
+    let leaving = |&(k, top): &(usize, f64)| {
+        if top < rpm[1] {
+            (1, -top)
+        } else {
+            (0, u.orders[k].frequency_hz(top))
+        }
+    };
     ends.sort_by(|a, b| {
-        let x = |(k, top): (usize, f64)| u.orders[k].frequency_hz(top);
-        x(*a).total_cmp(&x(*b))
+        let (ea, eb) = (leaving(a), leaving(b));
+        ea.0.cmp(&eb.0).then(ea.1.total_cmp(&eb.1))
     });
     for (rank, &(k, top)) in ends.iter().enumerate() {
         let o = &u.orders[k];
         let [cr, cg, cb] = ORDER_RGB[k % ORDER_RGB.len()];
         let a = chart.at(o.frequency_hz(rpm[0]), rpm[0]);
         let b = chart.at(o.frequency_hz(top), top);
-        let label_rpm = (top - ORDER_LABEL_ROW * (rank + 1) as f64 * (rpm[1] - rpm[0]))
-            .max(rpm[0] + 0.5 * ORDER_LABEL_ROW * (rpm[1] - rpm[0]));
+        // Seven rows from the top; a label that would reach the natural frequencies' rows at
+        // the bottom sits where its ray leaves the chart instead.
+        let range = rpm[1] - rpm[0];
+        let row = (rank % ORDER_LABEL_ROWS + 1) as f64;
+        let label_rpm = match top - ORDER_LABEL_ROW * row * range {
+            s if s < rpm[0] + 0.3 * range => top,
+            s => s,
+        };
         let label = chart.at(o.frequency_hz(label_rpm), label_rpm);
         at.log(
             rec,
@@ -295,7 +310,7 @@ pub(crate) fn log_waterfall(
         let top = chart.at(m.frequency_hz, rpm[1]);
         let bottom = chart.at(m.frequency_hz, rpm[0]);
         strips.push(vec![bottom, top]);
-        // At the bottom, the top rows being the orders' labels'.
+        // In two rows at the bottom, clear of the orders' labels on their rays.
         label_pos.push([
             bottom[0] + 4.0,
             bottom[1] - 30.0 - 16.0 * (m.number % 2) as f32,
@@ -380,6 +395,9 @@ pub(crate) fn log_waterfall(
 
 /// The rows of the waterfall's order labels, as a fraction of the speed range.
 const ORDER_LABEL_ROW: f64 = 0.09;
+
+/// How many rows the order labels take before they start again at the top.
+const ORDER_LABEL_ROWS: usize = 7;
 
 /// The order tracks' unit scale: µm for displacements, N for forces.
 fn amplitude_scale(u: &RunUp) -> (f64, &'static str) {

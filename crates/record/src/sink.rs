@@ -61,6 +61,18 @@ impl Viewer {
     }
 }
 
+/// Refuses to record while Rerun's switch `RERUN` says off: the SDK's blueprints (built on
+/// streams of their own, which read the switch) would be empty and sending one panics.
+pub(crate) fn rerun_on() -> Result<(), RecordError> {
+    if rerun::decide_logging_enabled(true) {
+        Ok(())
+    } else {
+        Err(RecordError::RerunOff {
+            value: std::env::var("RERUN").unwrap_or_default(),
+        })
+    }
+}
+
 /// Opens a recording called `title` with `blueprint`. No wall-clock `log_time` column: the data
 /// columns of two runs are then identical (the recording id and start time in the properties
 /// still differ).
@@ -69,8 +81,8 @@ pub(crate) fn open(
     title: &str,
     blueprint: Blueprint,
 ) -> Result<RecordingStream, RecordError> {
-    // Enabled whatever `RERUN` says: a recording asked for is written (the command line
-    // reads `RERUN=off` as "start no viewer").
+    rerun_on()?;
+    // Enabled explicitly: the stream itself would otherwise read `RERUN` again.
     let builder = rerun::RecordingStreamBuilder::new(APP_ID)
         .enabled(true)
         .recording_name(title)

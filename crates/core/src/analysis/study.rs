@@ -454,8 +454,9 @@ impl Observer for SwingUntil {
             return ControlFlow::Continue(());
         }
         if o.t_s() < self.until_s {
-            // Compare-selects: for numbers the same as `f64::min`/`max`, and like them they
-            // keep the extreme when a value is NaN.
+            // Compare-selects: for numbers the values of `f64::min`/`max` (which zero of ±0 is
+            // kept may differ; this keeps the first), and like them they keep the extreme when
+            // a value is NaN.
             for (i, v) in o.displacements_m().into_iter().enumerate() {
                 self.lo[i] = if v < self.lo[i] { v } else { self.lo[i] };
                 self.hi[i] = if v > self.hi[i] { v } else { self.hi[i] };

@@ -59,7 +59,8 @@ struct Point {
     value: f64,
 }
 
-/// The running min/max envelope of `signals` over buckets of `bucket_outputs` outputs.
+/// The running min/max envelope of `signals` over buckets of `bucket_outputs` outputs, of one
+/// run (its times in seconds are divided out with the first output's ω_n).
 ///
 /// Each output's response is computed with the time-varying terms taken from a phasor sweep
 /// over the outputs' even spacing (as the RK4 steps take theirs, within 1e-13 of the exact
@@ -229,6 +230,11 @@ impl Observer for Envelope {
         if self.seen == 0 {
             self.omega_n_rad_s = out.scales.omega_n_rad_s;
         }
+        debug_assert_eq!(
+            out.scales.omega_n_rad_s.to_bits(),
+            self.omega_n_rad_s.to_bits(),
+            "an envelope watches one run"
+        );
         let tau = match &self.signals {
             Signals::Displacements => {
                 self.values.copy_from_slice(&out.displacements_m());

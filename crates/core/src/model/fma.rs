@@ -27,9 +27,9 @@ use super::pair::{F2, F4Portable, P2};
 /// state and stage terms.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum StepPath {
-    /// x86-64 with AVX-512 (F and VL) besides FMA and AVX: the code of [`StepPath::Fma`], with
-    /// the same instructions on the same register widths, but 32 vector registers instead of
-    /// 16, so that fewer of the step's live values go through the stack (every Intel server
+    /// x86-64 with AVX-512 (F and VL) besides FMA and AVX: the code of [`StepPath::Fma`], the
+    /// same operations on the same register widths (in EVEX encodings where LLVM picks them),
+    /// but 32 vector registers instead of 16, so that fewer of the step's live values go through the stack (every Intel server
     /// core since Skylake-SP, 2017; every AMD core since Zen 4, 2022).
     Avx512,
     /// x86-64 with FMA and AVX (every Intel core since Haswell, 2013; every AMD core since
@@ -489,7 +489,7 @@ fn step4_fma<const N: usize, S: FusedStep4<N>>(
     s.fused_step4(a, sweeps, h, y);
 }
 
-/// The batched step compiled with AVX-512 F and VL too: the same instructions, 32 registers.
+/// The batched step compiled with AVX-512 F and VL too: the same operations, 32 registers.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "fma,avx2,avx512f,avx512vl")]
 fn step4_avx512<const N: usize, S: FusedStep4<N>>(
@@ -515,7 +515,7 @@ fn step_fma<const N: usize, S: FusedStep<N>>(
     s.fused_step(m, sweep, h, y);
 }
 
-/// The step compiled with AVX-512 F and VL too: the same instructions, 32 registers.
+/// The step compiled with AVX-512 F and VL too: the same operations, 32 registers.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "fma,avx2,avx512f,avx512vl")]
 fn step_avx512<const N: usize, S: FusedStep<N>>(
