@@ -204,6 +204,15 @@ fn shard_auto_reads_the_array_task_and_resume_skips_a_complete_shard() {
     }
     let again = run(&["--shard", "2/2", "--out", path_str(&out), "--resume"]);
     assert!(again.contains("shard 2/2 is complete"), "{again}");
+    // A shard of another results format (here one from before formats were recorded) is not
+    // complete: --resume computes it again, in this build's format.
+    let manifest = out.join("vr-map.shard-2-of-2.toml");
+    let text = std::fs::read_to_string(&manifest).expect("the manifest");
+    std::fs::write(&manifest, text.replace("results_format = 1\n", "")).expect("rewritten");
+    let again = run(&["--shard", "2/2", "--out", path_str(&out), "--resume"]);
+    assert!(!again.contains("is complete"), "{again}");
+    let text = std::fs::read_to_string(&manifest).expect("the manifest");
+    assert!(text.contains("results_format = 1"), "{text}");
     // Without the variables, `auto` says what to set.
     let mut c = command();
     c.args(BASE)
