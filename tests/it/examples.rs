@@ -82,6 +82,28 @@ fn own_recording_writes_a_file() {
     assert!(light < ord, "{out}");
 }
 
+/// The recording library under Rerun's switch `RERUN=off` (in a program of its own, which
+/// does not clear it as the command line does) refuses with an error that names the switch,
+/// instead of the Rerun SDK's panic in its empty blueprint, and writes no file.
+#[test]
+fn own_recording_under_rerun_off_says_why_it_writes_nothing() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("three.rrd");
+    let out = Command::new(example("own_recording"))
+        .arg(path.to_str().expect("utf-8"))
+        .env("RERUN", "off")
+        .env("RUST_BACKTRACE", "0")
+        .output()
+        .expect("the example starts");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("RERUN=off is set") && !stderr.contains("panicked"),
+        "{stderr}"
+    );
+    assert!(!path.exists(), "no file");
+}
+
 /// The three built-in designs reproduce the paper's ordering (MODEL.md 10, in-line train):
 /// composite-web gears cut shaft 2 to 0.40 and the box to about a quarter; the composite box
 /// then moves about 2.5 times more than with the cast-iron one.
