@@ -115,6 +115,31 @@ fn the_demo_recording_holds_every_chapter_on_one_story_timeline() {
         docs[0]
     );
 
+    // The close-up view: drawn in chapters 1-3; in the others a note says why it is not
+    // (the view is never an empty frame).
+    for c in &CHAPTERS {
+        let root = format!("/closeup/ch{}", c.number);
+        let note: Vec<String> = rec
+            .chunks_of(&format!("{root}/note"))
+            .flat_map(|ch| texts(ch, "Points2D:labels"))
+            .collect();
+        if c.number <= 3 {
+            assert!(note.is_empty(), "chapter {}: {note:?}", c.number);
+            assert!(
+                entities.contains(&format!("{root}/pinion")),
+                "chapter {} has no close-up",
+                c.number
+            );
+        } else {
+            assert!(
+                note.iter()
+                    .any(|n| n.starts_with(&format!("No close-up in chapter {}:", c.number))),
+                "chapter {}: {note:?}",
+                c.number
+            );
+        }
+    }
+
     // Every chapter has 3D content; all but the last clear it at their end.
     for c in &CHAPTERS {
         let root = c.scene_root();

@@ -27,6 +27,37 @@ use geardyn_geometry::tooth_phase_rad;
 /// Half-size of the window (m).
 const HALF_WINDOW_M: f64 = 0.009;
 
+/// The chapters that draw the close-up (the view's title names them).
+pub(super) const CHAPTERS_WITH_CLOSEUP: std::ops::RangeInclusive<usize> = 1..=3;
+
+/// In a chapter without a close-up, a note in the view instead of an empty frame: its runs
+/// pass their teeth many times a second of the story (a 50 ms run over 20 s passes 317), which
+/// drawn at the story's pace only flickers.
+pub(super) fn log_absent(rec: &RecordingStream, chapter: &Chapter) -> Result<(), RecordError> {
+    rec.set_duration_secs(super::STORY_TIMELINE, chapter.start_s);
+    // The window the close-up chapters show (invisible corners), the note at its centre.
+    let h = (HALF_WINDOW_M * 1e3) as f32;
+    rec.log(
+        format!("{}/window", root(chapter)),
+        &rerun::Points2D::new([[-h, -h], [h, h]])
+            .with_radii([0.01_f32])
+            .with_colors([rerun::Color::from_unmultiplied_rgba(0, 0, 0, 0)]),
+    )?;
+    rec.log(
+        format!("{}/note", root(chapter)),
+        &rerun::Points2D::new([[0.0_f32, 0.0]])
+            .with_radii([0.01_f32])
+            .with_colors([rerun::Color::from_rgb(200, 200, 200)])
+            // Short lines: the view is narrow and a label does not wrap.
+            .with_labels([format!(
+                "No close-up in chapter {}:\nits teeth pass too fast\nto draw at the story's pace.\nThe close-up follows\nchapters 1-3.",
+                chapter.number
+            )])
+            .with_show_labels(true),
+    )?;
+    Ok(())
+}
+
 /// The entity root of a chapter's close-up.
 pub(super) fn root(chapter: &Chapter) -> String {
     format!("/closeup/ch{}", chapter.number)

@@ -301,6 +301,9 @@ pub fn write_demo(
             6 => comparison::log(&rec, chapter, &story)?,
             _ => real_stiffness::log(&rec, chapter, &story)?,
         };
+        if !closeup::CHAPTERS_WITH_CLOSEUP.contains(&chapter.number) {
+            closeup::log_absent(&rec, chapter)?;
+        }
         log_chapter_text(&rec, chapter, &markdown)?;
         log_story_lane(&rec, chapter)?;
         charts::log_charts(&rec, chapter, &story.lines.take())?;
