@@ -1036,6 +1036,39 @@ fn stand_in_rerun(dir: &std::path::Path) -> (std::path::PathBuf, std::path::Path
     (bin, mark)
 }
 
+/// `geardyn simulate` in `dir` with only `bin` (a stand-in `rerun`) on PATH, a display, and
+/// `GEARDYN_VIEWER_WAIT_S=wait_s`; `during(pid)` runs once it has started. A watchdog fails the
+/// test after `limit_s` instead of hanging it. Gives the run's output.
+#[cfg(unix)]
+fn simulate_waiting_for_a_viewer(
+    dir: &std::path::Path,
+    bin: &std::path::Path,
+    wait_s: &str,
+    limit_s: u64,
+    during: impl FnOnce(u32),
+) -> std::process::Output {
+    let mut child = crate::common::cli::command()
+        .args(["simulate", "--design", "ordinary", "--duration", DURATION])
+        .current_dir(dir)
+        .env("PATH", bin)
+        .env("DISPLAY", ":97")
+        .env("GEARDYN_VIEWER_WAIT_S", wait_s)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the geardyn binary starts");
+    during(child.id());
+    let start = std::time::Instant::now();
+    while child.try_wait().expect("waits").is_none() {
+        if start.elapsed() > std::time::Duration::from_secs(limit_s) {
+            child.kill().ok();
+            panic!("geardyn still waits for a viewer that never listened");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    child.wait_with_output().expect("the output")
+}
+
 /// With `rerun` on PATH but no display (a server, a cluster node), a command without `--save`
 /// saves its default file and says why, instead of spawning a viewer that exits at once and
 /// waiting for it for ever (an 8-case `study` did). The `rerun` here is a stand-in that
@@ -1080,32 +1113,15 @@ fn ctrl_c_during_the_viewer_wait_saves_the_default_file() {
     }
     let dir = tempdir();
     let (bin, _) = stand_in_rerun(dir.path());
-    let mut child = crate::common::cli::command()
-        .args(["simulate", "--design", "ordinary", "--duration", DURATION])
-        .current_dir(dir.path())
-        .env("PATH", &bin)
-        .env("DISPLAY", ":97")
-        .env("GEARDYN_VIEWER_WAIT_S", "600")
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .expect("the geardyn binary starts");
-    // The run takes milliseconds; then the recording waits for the viewer.
-    std::thread::sleep(std::time::Duration::from_secs(3));
-    let status = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .expect("kill runs");
-    assert!(status.success());
-    let start = std::time::Instant::now();
-    while child.try_wait().expect("waits").is_none() {
-        if start.elapsed() > std::time::Duration::from_secs(60) {
-            child.kill().ok();
-            panic!("geardyn still waits for the viewer after Ctrl-C");
-        }
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
-    let out = child.wait_with_output().expect("the output");
+    let out = simulate_waiting_for_a_viewer(dir.path(), &bin, "600", 60, |pid| {
+        // The run takes milliseconds; then the recording waits for the viewer.
+        std::thread::sleep(std::time::Duration::from_secs(3));
+        let status = std::process::Command::new("kill")
+            .args(["-INT", &pid.to_string()])
+            .status()
+            .expect("kill runs");
+        assert!(status.success());
+    });
     let stderr = String::from_utf8_lossy(&out.stderr);
     // 0 when the run had finished before Ctrl-C (the file is whole), 130 if it had not.
     assert!(matches!(out.status.code(), Some(0 | 130)), "{stderr}");
@@ -1186,25 +1202,7 @@ fn a_viewer_that_never_listens_gets_the_default_file_instead() {
     }
     let dir = tempdir();
     let (bin, mark) = stand_in_rerun(dir.path());
-    let mut child = crate::common::cli::command()
-        .args(["simulate", "--design", "ordinary", "--duration", DURATION])
-        .current_dir(dir.path())
-        .env("PATH", &bin)
-        .env("DISPLAY", ":97")
-        .env("GEARDYN_VIEWER_WAIT_S", "1")
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .expect("the geardyn binary starts");
-    let start = std::time::Instant::now();
-    while child.try_wait().expect("waits").is_none() {
-        if start.elapsed() > std::time::Duration::from_secs(300) {
-            child.kill().ok();
-            panic!("geardyn still waits for a viewer that never listened");
-        }
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
-    let out = child.wait_with_output().expect("the output");
+    let out = simulate_waiting_for_a_viewer(dir.path(), &bin, "1", 300, |_| {});
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{stderr}");
     assert_has(&stderr, "the Rerun viewer did not start", "the note");

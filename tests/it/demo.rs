@@ -52,26 +52,7 @@ fn texts(chunk: &Chunk, component: &str) -> Vec<String> {
 
 /// Every 3D position of `chunk`'s `Points3D:positions`, row after row.
 fn positions_3d(chunk: &Chunk) -> Vec<[f32; 3]> {
-    use rerun::external::arrow::datatypes::Float32Type;
-    let Some((list, _)) = chunk
-        .components()
-        .list_arrays()
-        .zip(chunk.components_identifiers())
-        .find(|(_, id)| id.as_str() == "Points3D:positions")
-    else {
-        return Vec::new();
-    };
-    let mut out = Vec::new();
-    for i in (0..list.len()).filter(|i| !list.is_null(*i)) {
-        let cell = list.value(i);
-        let points = cell.as_fixed_size_list();
-        for k in 0..points.len() {
-            let p = points.value(k);
-            let v = p.as_primitive::<Float32Type>();
-            out.push([v.value(0), v.value(1), v.value(2)]);
-        }
-    }
-    out
+    crate::common::rrd::positions(chunk, "Points3D:positions")
 }
 
 #[test]

@@ -120,15 +120,16 @@ pub fn texts(chunk: &Chunk, component: &str) -> Vec<String> {
     out
 }
 
-/// Every 2D position of `chunk`'s `Points2D:positions`, row after row.
-pub fn positions_2d(chunk: &Chunk) -> Vec<[f32; 2]> {
+/// Every position of `chunk`'s `component` (`Points2D:positions`, `Points3D:positions`), row
+/// after row, as `D` coordinates.
+pub fn positions<const D: usize>(chunk: &Chunk, component: &str) -> Vec<[f32; D]> {
     use rerun::external::arrow::array::{Array, AsArray};
     use rerun::external::arrow::datatypes::Float32Type;
     let Some((list, _)) = chunk
         .components()
         .list_arrays()
         .zip(chunk.components_identifiers())
-        .find(|(_, id)| id.as_str() == "Points2D:positions")
+        .find(|(_, id)| id.as_str() == component)
     else {
         return Vec::new();
     };
@@ -139,8 +140,13 @@ pub fn positions_2d(chunk: &Chunk) -> Vec<[f32; 2]> {
         for k in 0..points.len() {
             let p = points.value(k);
             let v = p.as_primitive::<Float32Type>();
-            out.push([v.value(0), v.value(1)]);
+            out.push(std::array::from_fn(|d| v.value(d)));
         }
     }
     out
+}
+
+/// Every 2D position of `chunk`'s `Points2D:positions`, row after row.
+pub fn positions_2d(chunk: &Chunk) -> Vec<[f32; 2]> {
+    positions(chunk, "Points2D:positions")
 }
