@@ -231,3 +231,53 @@ fn models_take_the_detected_path() {
     assert_eq!(portable.step_path(), StepPath::Portable);
     assert_eq!(portable, m.flexible());
 }
+
+/// Every compiled copy reports the new state's bound (`rk4_step`'s result, computed from its
+/// registers) as `is_bounded` finds it in the stored state: true from rest, false after a
+/// step from a state with one component NaN, infinite or past the divergence limit, for each
+/// component in turn, both joints.
+#[test]
+fn every_copy_reports_the_bound_of_the_state_it_stores() {
+    use geardyn::solver::{DIVERGENCE_LIMIT, is_bounded};
+    fn check<const N: usize, S: OdeSystem<N>>(label: &str, sys: &S, rest: [f64; N]) {
+        let h = 0.01;
+        let step = |y0: [f64; N]| {
+            let mut y = y0;
+            let reported = sys.rk4_step(&mut sys.sweep(0.0, h), h, &mut y);
+            assert_eq!(reported, is_bounded(&y), "{label}: from {y0:?}");
+            reported
+        };
+        assert!(step(rest), "{label}: from rest");
+        for i in 0..N {
+            for bad in [
+                f64::NAN,
+                f64::INFINITY,
+                -f64::INFINITY,
+                2.0 * DIVERGENCE_LIMIT,
+            ] {
+                let mut y0 = rest;
+                y0[i] = bad;
+                assert!(!step(y0), "{label}: component {i} = {bad}");
+            }
+        }
+    }
+    let p = params("ordinary");
+    let (m, m_r) = (
+        model_with(&p, Joint::Flexible),
+        model_with(&p, Joint::Rigid),
+    );
+    for path in StepPath::ALL.into_iter().filter(|p| p.is_available()) {
+        let sys = m.flexible().with_step_path(path).expect("available");
+        check(
+            &format!("flexible {path:?}"),
+            &sys,
+            m.initial_state(InitialCondition::Rest).0,
+        );
+        let sys = m_r.rigid().with_step_path(path).expect("available");
+        check(
+            &format!("rigid {path:?}"),
+            &sys,
+            m_r.initial_state(InitialCondition::Rest).rigid(),
+        );
+    }
+}

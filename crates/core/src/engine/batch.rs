@@ -186,9 +186,10 @@ fn drive<const N: usize, O: Observer>(
         .iter_mut()
         .enumerate()
         .map(|(r, (sim, start, observer))| {
+            let state = widen(&narrow(&start.state));
             let first = Output::new(
                 start.tau,
-                widen(&narrow(&start.state)),
+                &state,
                 0,
                 sim.model(),
                 Scales::of(sim.model()),
@@ -199,7 +200,7 @@ fn drive<const N: usize, O: Observer>(
                 steps: 0,
                 last: Start {
                     tau: start.tau,
-                    state: first.state,
+                    state: *first.state,
                 },
                 done: None,
             };
@@ -246,10 +247,10 @@ fn drive<const N: usize, O: Observer>(
                 continue;
             }
             let (sim, start, observer) = &mut runs[r];
-            let state: [f64; N] = std::array::from_fn(|i| y[i][r]);
+            let state = widen(&std::array::from_fn(|i| y[i][r]));
             let out = Output::new(
                 start.tau + k as f64 * sim.options().dt_tau,
-                widen(&state),
+                &state,
                 k,
                 sim.model(),
                 scales[r],
@@ -260,7 +261,7 @@ fn drive<const N: usize, O: Observer>(
                 lane.steps = taken;
                 lane.last = Start {
                     tau: out.tau,
-                    state: out.state,
+                    state: *out.state,
                 };
                 lane.done = Some(Ok(report(Outcome::StoppedByObserver, lane)));
                 running -= 1;

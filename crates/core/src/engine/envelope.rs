@@ -180,7 +180,7 @@ impl Envelope {
             Some(cos) if (out.tau - expected).abs() <= 1e-9 * h => {
                 let p = &model.physical;
                 let te = std::array::from_fn(|j| p.transmission_error_m[j] * cos[j]);
-                model.response_with(out.tau, &out.state, &stage, te)
+                model.response_with(out.tau, out.state, &stage, te)
             }
             // Uneven outputs or a speed ramp: exact from here on.
             _ => {

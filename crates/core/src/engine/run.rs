@@ -46,8 +46,8 @@ pub struct RunReport {
 pub struct Output<'a> {
     /// Dimensionless time.
     pub tau: f64,
-    /// The reduced state (x̄6 = x̄5 when rigid).
-    pub state: ReducedState,
+    /// The reduced state (x̄6 = x̄5 when rigid): the integrator's own, in place.
+    pub state: &'a ReducedState,
     /// Steps taken from the run's start to this output (0 for the start).
     pub step: u64,
     pub(super) model: &'a Model,
@@ -80,7 +80,7 @@ impl<'a> Output<'a> {
     /// The output at τ of `model`, `step` steps from its run's start.
     pub(super) fn new(
         tau: f64,
-        state: ReducedState,
+        state: &'a ReducedState,
         step: u64,
         model: &'a Model,
         scales: Scales,
@@ -111,7 +111,7 @@ impl Output<'_> {
 
     /// Every observable in SI units.
     pub fn response(&self) -> Response {
-        self.model.response(self.tau, &self.state)
+        self.model.response(self.tau, self.state)
     }
 
     /// δ1, δ2, x1, x2, x4, x5, x6 (m), in [`Dof::ALL`] order.
@@ -128,7 +128,7 @@ impl Output<'_> {
 
     /// Mesh forces F_m1, F_m2 (N).
     pub fn mesh_forces_n(&self) -> [f64; 2] {
-        self.model.mesh_forces_n(self.tau, &self.state)
+        self.model.mesh_forces_n(self.tau, self.state)
     }
 
     /// Upper bounds on [`Output::mesh_forces_n`] without trigonometry, when the integrator's
@@ -136,7 +136,7 @@ impl Output<'_> {
     #[inline]
     pub fn mesh_force_bounds_n(&self) -> Option<[f64; 2]> {
         self.mesh_stiffness_hint
-            .map(|k| self.model.mesh_force_bounds_n(&self.state, k))
+            .map(|k| self.model.mesh_force_bounds_n(self.state, k))
     }
 
     /// Contact state of mesh 1, mesh 2, bearings 1, 2, 4.
@@ -380,7 +380,7 @@ impl Simulation {
                     &sys,
                     start.tau,
                     start.state.0,
-                    |y| ReducedState(*y),
+                    |y, _| ReducedState::from_ref(y),
                     observer,
                 )
             }
@@ -390,7 +390,10 @@ impl Simulation {
                     &sys,
                     start.tau,
                     start.state.rigid(),
-                    ReducedState::from_rigid,
+                    |y, widened| {
+                        *widened = ReducedState::from_rigid(y);
+                        widened
+                    },
                     observer,
                 )
             }
@@ -413,14 +416,14 @@ impl Simulation {
         sys: &S,
         tau0: f64,
         y0: [f64; N],
-        widen: impl Fn(&[f64; N]) -> ReducedState,
+        view: impl for<'b> Fn(&'b [f64; N], &'b mut ReducedState) -> &'b ReducedState,
         observer: &mut impl Observer,
     ) -> Result<RunReport, SimulationError> {
         let h = self.opts.dt_tau;
         match self.opts.integrator {
             IntegratorKind::Rk4 => {
                 let mut integ = Rk4::new(sys, tau0, y0, h);
-                self.drive_with(&mut integ, tau0, y0, widen, observer)
+                self.drive_with(&mut integ, tau0, y0, view, observer)
             }
             IntegratorKind::Dopri5 => {
                 let opts = Dopri5Options {
@@ -431,54 +434,60 @@ impl Simulation {
                     ..Dopri5Options::default()
                 };
                 let mut integ = Dopri5::new(sys, tau0, y0, opts);
-                self.drive_with(&mut integ, tau0, y0, widen, observer)
+                self.drive_with(&mut integ, tau0, y0, view, observer)
             }
         }
     }
 
+    /// The loop. `view` shows the integrator's state as a [`ReducedState`]: in place for the
+    /// flexible joint, widened into a buffer for the rigid one. Observers read the state where
+    /// the step stored it: a copy between would load it in pairs that straddle the step's
+    /// stores, and each such load waits for those stores to reach the cache.
     fn drive_with<const N: usize>(
         &self,
         integ: &mut impl Integrator<N, Stage = Stage>,
         tau0: f64,
         y0: [f64; N],
-        widen: impl Fn(&[f64; N]) -> ReducedState,
+        view: impl for<'b> Fn(&'b [f64; N], &'b mut ReducedState) -> &'b ReducedState,
         observer: &mut impl Observer,
     ) -> Result<RunReport, SimulationError> {
         let every = self.opts.every as u64;
         let h = self.opts.dt_tau;
         let model = &self.model;
         let scales = Scales::of(model);
-        let output = |tau: f64, step: u64, y: &[f64; N], stage: Option<Stage>| {
-            Output::new(tau, widen(y), step, model, scales, stage.map(|s| s.k_mesh))
-        };
+        let mut widened = ReducedState([0.0; 14]);
         let mut outputs = 1;
-        let report = |outcome, outputs, stats, tau, y: &[f64; N]| RunReport {
+        let report = |outcome, outputs, stats, tau, state: &ReducedState| RunReport {
             outcome,
             outputs,
             stats,
-            end: Start {
-                tau,
-                state: widen(y),
-            },
+            end: Start { tau, state: *state },
         };
-        let first = output(tau0, 0, &y0, integ.stage_now());
+        let hint = |stage: Option<Stage>| stage.map(|s| s.k_mesh);
+        let first = Output::new(
+            tau0,
+            view(&y0, &mut widened),
+            0,
+            model,
+            scales,
+            hint(integ.stage_now()),
+        );
         if observer.observe(&first).is_break() {
             return Ok(report(
                 super::Outcome::StoppedByObserver,
                 outputs,
                 integ.stats(),
                 tau0,
-                &y0,
+                first.state,
             ));
         }
         let wn = scales.omega_n_rad_s;
-        // The last output's time and state, kept as the integrator returned them: the end of
-        // the run is built from them once, not copied at every output.
-        let (mut tau_last, mut y) = (tau0, y0);
+        let mut tau_last = tau0;
         let mut k = every;
         while k <= self.steps {
             let tau = tau0 + k as f64 * h;
-            y = integ
+            // The state is read below from `output()`, in place, not from the copy returned.
+            integ
                 .advance_to_step(tau, k)
                 .map_err(|stop| SimulationError::Stopped {
                     t_s: integ.tau() / wn,
@@ -487,24 +496,32 @@ impl Simulation {
                 })?;
             tau_last = tau;
             outputs += 1;
-            let out = output(tau, k, &y, integ.stage_now());
+            let out = Output::new(
+                tau,
+                view(integ.output(), &mut widened),
+                k,
+                model,
+                scales,
+                hint(integ.stage_now()),
+            );
             if observer.observe(&out).is_break() {
                 return Ok(report(
                     Outcome::StoppedByObserver,
                     outputs,
                     integ.stats(),
                     tau,
-                    &y,
+                    out.state,
                 ));
             }
             k += every;
         }
+        let end = if outputs == 1 { y0 } else { *integ.output() };
         Ok(report(
             Outcome::Completed,
             outputs,
             integ.stats(),
             tau_last,
-            &y,
+            view(&end, &mut widened),
         ))
     }
 }

@@ -369,8 +369,15 @@ pub(crate) trait FusedStep4<const N: usize> {
 
 /// A fused RK4 step written once over [`MulAdd`], which [`Dispatch`] runs compiled for the CPU.
 pub(crate) trait FusedStep<const N: usize> {
-    /// One classical RK4 step of `h` from `y`, in place, with the stage terms from `sweep`.
-    fn fused_step<M: MulAdd>(&self, m: M, sweep: &mut PhasorSweep, h: f64, y: &mut [f64; N]);
+    /// One classical RK4 step of `h` from `y`, in place, with the stage terms from `sweep`;
+    /// whether the new state is bounded ([`crate::solver::is_bounded`]).
+    fn fused_step<M: MulAdd>(
+        &self,
+        m: M,
+        sweep: &mut PhasorSweep,
+        h: f64,
+        y: &mut [f64; N],
+    ) -> bool;
 }
 
 /// A [`StepPath`] this CPU can run, with the proof of its features.
@@ -439,7 +446,7 @@ impl Dispatch {
         sweep: &mut PhasorSweep,
         h: f64,
         y: &mut [f64; N],
-    ) {
+    ) -> bool {
         match self.0 {
             // SAFETY: the `Hardware` in the variant was made after the CPU reported FMA and
             // AVX, the features the copy is compiled for (`Dispatch::new`).
@@ -511,8 +518,8 @@ fn step_fma<const N: usize, S: FusedStep<N>>(
     sweep: &mut PhasorSweep,
     h: f64,
     y: &mut [f64; N],
-) {
-    s.fused_step(m, sweep, h, y);
+) -> bool {
+    s.fused_step(m, sweep, h, y)
 }
 
 /// The step compiled with AVX-512 F and VL too: the same operations, 32 registers.
@@ -524,6 +531,6 @@ fn step_avx512<const N: usize, S: FusedStep<N>>(
     sweep: &mut PhasorSweep,
     h: f64,
     y: &mut [f64; N],
-) {
-    s.fused_step(m, sweep, h, y);
+) -> bool {
+    s.fused_step(m, sweep, h, y)
 }

@@ -721,8 +721,8 @@ macro_rules! shared_ode_items {
 
         /// The fused step in pairs, with multiply-adds rounded once.
         #[inline(always)]
-        fn rk4_step(&self, sweep: &mut PhasorSweep, h: f64, y: &mut [f64; $n]) {
-            self.dispatch.step(self, sweep, h, y);
+        fn rk4_step(&self, sweep: &mut PhasorSweep, h: f64, y: &mut [f64; $n]) -> bool {
+            self.dispatch.step(self, sweep, h, y)
         }
 
         fn switches(&self, y: &[f64; $n], out: &mut [f64; MAX_SWITCHES]) -> usize {
@@ -774,10 +774,19 @@ impl<const N: usize, J: JointStep<N>> FusedStep<N> for Reduced<J> {
     /// The step in pairs: the classical step over the same equations as [`OdeSystem::rhs`], to
     /// a few ulps (see `Pairs`).
     #[inline(always)]
-    fn fused_step<M: MulAdd>(&self, m: M, sweep: &mut PhasorSweep, h: f64, y: &mut [f64; N]) {
+    fn fused_step<M: MulAdd>(
+        &self,
+        m: M,
+        sweep: &mut PhasorSweep,
+        h: f64,
+        y: &mut [f64; N],
+    ) -> bool {
         let a = One(m);
         let stages = sweep.next_step().map(|s| LaneStage::one(a, &s));
-        *y = joint_step::<N, J, _, _, _>(a, &self.pairs, &self.scalars, &stages, h, *y);
+        let next = joint_step::<N, J, _, _, _>(a, &self.pairs, &self.scalars, &stages, h, *y);
+        *y = next;
+        // From the values in registers, not from `y` (see `OdeSystem::rk4_step`).
+        crate::solver::is_bounded(&next)
     }
 }
 

@@ -70,9 +70,20 @@ impl std::str::FromStr for Dof {
 /// scale b) and then their τ-rates. For the rigid joint x̄6 = x̄5 (the solver's 12-state form
 /// leaves it out: [`ReducedState::rigid`], [`ReducedState::from_rigid`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(transparent)]
 pub struct ReducedState(pub [f64; 14]);
 
 impl ReducedState {
+    /// The flexible joint's 14 states seen as a `ReducedState` in place, without a copy (the
+    /// run loop hands observers the integrator's own state this way).
+    #[inline(always)]
+    #[allow(unsafe_code)]
+    pub fn from_ref(y: &[f64; 14]) -> &ReducedState {
+        // SAFETY: `ReducedState` is `repr(transparent)` over `[f64; 14]`, so the two have the
+        // same layout and validity, and the returned borrow keeps `y`'s lifetime.
+        unsafe { &*std::ptr::from_ref(y).cast::<ReducedState>() }
+    }
+
     /// The position of `d` (units of b).
     #[inline]
     pub fn position(&self, d: Dof) -> f64 {

@@ -115,6 +115,8 @@ pub struct Dopri5<'a, const N: usize, S: OdeSystem<N>> {
     /// The end of the interval on which `dense` is valid (an event may cut the step).
     dense_end: f64,
     out_tau: f64,
+    /// The state at `out_tau`.
+    out_y: [f64; N],
     stats: SolverStats,
 }
 
@@ -132,6 +134,7 @@ impl<'a, const N: usize, S: OdeSystem<N>> Dopri5<'a, N, S> {
             dense: None,
             dense_end: tau0,
             out_tau: tau0,
+            out_y: y0,
             stats: SolverStats::default(),
         }
     }
@@ -300,6 +303,10 @@ impl<const N: usize, S: OdeSystem<N>> Integrator<N> for Dopri5<'_, N, S> {
         &self.y
     }
 
+    fn output(&self) -> &[f64; N] {
+        &self.out_y
+    }
+
     fn advance_to(&mut self, tau_target: f64) -> Result<[f64; N], Stop> {
         if tau_target < self.out_tau {
             return Err(Stop::Backwards {
@@ -311,13 +318,17 @@ impl<const N: usize, S: OdeSystem<N>> Integrator<N> for Dopri5<'_, N, S> {
             self.step()?;
         }
         self.out_tau = tau_target;
-        if self.t_sol == tau_target {
-            return Ok(self.y);
-        }
-        match &self.dense {
-            Some(d) if tau_target >= d.t0 && tau_target <= self.dense_end => Ok(d.eval(tau_target)),
-            _ => Ok(self.y),
-        }
+        self.out_y = match &self.dense {
+            Some(d)
+                if self.t_sol != tau_target
+                    && tau_target >= d.t0
+                    && tau_target <= self.dense_end =>
+            {
+                d.eval(tau_target)
+            }
+            _ => self.y,
+        };
+        Ok(self.out_y)
     }
 
     fn stats(&self) -> SolverStats {

@@ -25,10 +25,14 @@ pub trait Integrator<const N: usize> {
     fn stage_now(&self) -> Option<Self::Stage> {
         None
     }
-    /// The time the solution has reached.
+    /// The time of the last output (the start until the first advance).
     fn tau(&self) -> f64;
-    /// The state at [`Integrator::tau`].
+    /// The solution's latest state: at [`Integrator::tau`] for a fixed-step integrator, at the
+    /// end of its last step for an adaptive one (which may lie past the last output).
     fn state(&self) -> &[f64; N];
+    /// The state at the last output, [`Integrator::tau`], in place: an observer reads it where
+    /// the step stored it, without a copy between.
+    fn output(&self) -> &[f64; N];
     /// Advances to `tau_target` (≥ the current output time) and returns the state there.
     fn advance_to(&mut self, tau_target: f64) -> Result<[f64; N], Stop>;
     /// Advances to `tau_target`, which is `steps` fixed steps from the start of a fixed-step
@@ -47,18 +51,34 @@ pub trait Integrator<const N: usize> {
 /// Largest |y| still considered a bounded solution: a dimensionless displacement of 1e8 gaps.
 pub const DIVERGENCE_LIMIT: f64 = 1.0e8;
 
+/// Whether every component of `y` is below [`DIVERGENCE_LIMIT`] in magnitude (false for NaN).
+/// A few packed compares: `<` is false for NaN and ±∞, so this accepts exactly the states that
+/// the integrators' divergence report ([`Stop::Diverged`]) accepts.
+#[inline(always)]
+pub fn is_bounded<const N: usize>(y: &[f64; N]) -> bool {
+    y.iter()
+        .fold(true, |ok, v| ok & (v.abs() < DIVERGENCE_LIMIT))
+}
+
 /// Checks a state for divergence after a step that ended at τ.
 #[inline]
 pub(crate) fn check_finite<const N: usize>(tau: f64, y: &[f64; N]) -> Result<(), Stop> {
-    // The common case, a bounded state, in a few packed compares: `<` is false for NaN and
-    // ±∞, so this accepts exactly the states the search below accepts. It runs after every
-    // RK4 step, so the search (kept for the report) stays out of line.
-    if y.iter()
-        .fold(true, |ok, v| ok & (v.abs() < DIVERGENCE_LIMIT))
-    {
+    // It runs after every step, so the search (kept for the report) stays out of line.
+    if is_bounded(y) {
         return Ok(());
     }
     diverged(tau, y)
+}
+
+/// [`check_finite`] given the bound a step reported ([`OdeSystem::rk4_step`]): nothing to load
+/// when the state is bounded, the report (out of line) when it is not.
+#[inline]
+pub(crate) fn check_reported<const N: usize>(
+    tau: f64,
+    bounded: bool,
+    y: &[f64; N],
+) -> Result<(), Stop> {
+    if bounded { Ok(()) } else { diverged(tau, y) }
 }
 
 /// The report of a state that failed [`check_finite`]: its largest (or first NaN) component.

@@ -1,7 +1,8 @@
 //! Classical fixed-step fourth-order Runge-Kutta in τ (the paper's integrator).
 
 use super::{
-    Integrator, OdeSystem, SolverStats, StageSweep, Stop, check_finite, rk4_classical_step,
+    Integrator, OdeSystem, SolverStats, StageSweep, Stop, check_reported, is_bounded,
+    rk4_classical_step,
 };
 
 /// How the RK4 stepper obtains the time-varying terms.
@@ -57,14 +58,18 @@ impl<'a, const N: usize, S: OdeSystem<N>> Rk4<'a, N, S> {
         self.n
     }
 
-    /// One step of h, without the divergence check.
+    /// One step of h; returns whether the new state is bounded ([`is_bounded`]).
     #[inline]
-    pub fn step(&mut self) {
-        match self.mode {
+    pub fn step(&mut self) -> bool {
+        let bounded = match self.mode {
             StageMode::Sweep => self.sys.rk4_step(&mut self.sweep, self.h, &mut self.y),
-            StageMode::Exact => self.exact_step(),
-        }
+            StageMode::Exact => {
+                self.exact_step();
+                is_bounded(&self.y)
+            }
+        };
         self.n += 1;
+        bounded
     }
 
     /// The reference path's step, out of line: inlined, it made the stepping loop of every
@@ -103,6 +108,11 @@ impl<const N: usize, S: OdeSystem<N>> Integrator<N> for Rk4<'_, N, S> {
         &self.y
     }
 
+    #[inline(always)]
+    fn output(&self) -> &[f64; N] {
+        &self.y
+    }
+
     /// Steps to the grid point nearest `tau_target` (callers choose targets on the grid).
     fn advance_to(&mut self, tau_target: f64) -> Result<[f64; N], Stop> {
         let target = ((tau_target - self.tau0) / self.h).round();
@@ -114,8 +124,8 @@ impl<const N: usize, S: OdeSystem<N>> Integrator<N> for Rk4<'_, N, S> {
         }
         let target = target as u64;
         while self.n < target {
-            self.step();
-            check_finite(self.tau(), &self.y)?;
+            let bounded = self.step();
+            check_reported(self.tau(), bounded, &self.y)?;
         }
         Ok(self.y)
     }
@@ -130,8 +140,8 @@ impl<const N: usize, S: OdeSystem<N>> Integrator<N> for Rk4<'_, N, S> {
             });
         }
         while self.n < steps {
-            self.step();
-            check_finite(self.tau(), &self.y)?;
+            let bounded = self.step();
+            check_reported(self.tau(), bounded, &self.y)?;
         }
         Ok(self.y)
     }

@@ -27,12 +27,19 @@ pub trait OdeSystem<const N: usize> {
     /// form of the same equations, which must agree with the default to rounding (the reduced
     /// models' fused steps stay within ~4e-14 of it over whole runs). The sweep is part of the
     /// step so that an override can compile both together, for the CPU at hand.
+    ///
+    /// Returns whether the new state is bounded ([`super::is_bounded`]). An override computes
+    /// it from the values it has just computed, before they leave the registers: read back
+    /// right after the step's stores, in pairs that straddle two of them, the state would wait
+    /// for those stores to reach the cache (a failed store-to-load forward, some ten cycles a
+    /// load).
     #[inline(always)]
-    fn rk4_step(&self, sweep: &mut Self::Sweep, h: f64, y: &mut [f64; N])
+    fn rk4_step(&self, sweep: &mut Self::Sweep, h: f64, y: &mut [f64; N]) -> bool
     where
         Self: Sized,
     {
         rk4_classical_step(self, &sweep.next_step(), h, y);
+        super::is_bounded(y)
     }
 
     /// Values whose sign changes mark a switch of the right-hand side (contact opening or
