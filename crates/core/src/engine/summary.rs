@@ -142,7 +142,9 @@ pub struct RunningSummary {
     /// Whether an observed output has reached the window (times only grow in a run).
     in_window: bool,
     moments: Moments,
-    separated: [u64; 5],
+    /// Outputs of the window each gap element spent on its drive side and on its back side
+    /// (separated: the rest).
+    drive: [u64; 5],
     back: [u64; 5],
     peak: [f64; 7],
     max_mesh_force_n: [f64; 2],
@@ -157,7 +159,7 @@ impl RunningSummary {
             window_start_s,
             in_window: false,
             moments: Moments::new(),
-            separated: [0; 5],
+            drive: [0; 5],
             back: [0; 5],
             peak: [0.0; 7],
             max_mesh_force_n: [f64::NEG_INFINITY; 2],
@@ -206,8 +208,20 @@ impl RunningSummary {
     fn push_window(&mut self, v: [f64; 7], contact: &[Contact; 5]) {
         self.moments.push(v);
         for (k, c) in contact.iter().enumerate() {
-            self.separated[k] += u64::from(*c == Contact::Separated);
+            self.drive[k] += u64::from(*c == Contact::Drive);
             self.back[k] += u64::from(*c == Contact::Back);
+        }
+    }
+
+    /// [`RunningSummary::push_window`] given the gap elements' deflections and half widths,
+    /// counted from [`Contact::sides`] without the contact states in between.
+    #[inline(always)]
+    fn push_window_gaps(&mut self, v: [f64; 7], u: [f64; 5], beta: [f64; 5]) {
+        self.moments.push(v);
+        for k in 0..5 {
+            let [drive, back] = Contact::sides(u[k], beta[k]);
+            self.drive[k] += u64::from(drive);
+            self.back[k] += u64::from(back);
         }
     }
 
@@ -223,13 +237,14 @@ impl RunningSummary {
     /// The summary so far.
     pub fn finish(&self) -> Summary {
         let n = self.moments.n;
-        let frac = |c: &[u64; 5]| c.map(|k| k as f64 / n.max(1) as f64);
+        let frac = |c: [u64; 5]| c.map(|k| k as f64 / n.max(1) as f64);
+        let separated: [u64; 5] = std::array::from_fn(|k| n - self.drive[k] - self.back[k]);
         Summary {
             window_start_s: self.window_start_s,
             samples: n,
             dof: std::array::from_fn(|i| self.moments.amplitude(i)),
-            separated_fraction: frac(&self.separated),
-            back_fraction: frac(&self.back),
+            separated_fraction: frac(separated),
+            back_fraction: frac(self.back),
             startup_peak_m: self.peak,
             max_mesh_force_n: self.max_mesh_force_n,
             static_mesh_force_n: self.static_mesh_force_n,
@@ -249,13 +264,18 @@ impl Observer for RunningSummary {
             }
             self.in_window = true;
         }
-        self.push_window(v, &o.contacts());
+        self.push_window_gaps(
+            v,
+            o.state.gap_deflections(),
+            o.model().dimless.gap_half_widths(),
+        );
         // The mesh forces cost two cosines: with the sweep's stiffness at hand they are
         // evaluated only where a bound without trigonometry says they could raise a maximum,
         // which leaves the maxima the bits of evaluating them at every output.
-        let could_rise = o
-            .mesh_force_bounds_n()
-            .is_none_or(|bound| bound.iter().zip(&self.max_mesh_force_n).any(|(b, m)| b > m));
+        // Both meshes' bounds in one go (`|`, not a short-circuit), as a pair of lanes.
+        let could_rise = o.mesh_force_bounds_n().is_none_or(|bound| {
+            (bound[0] > self.max_mesh_force_n[0]) | (bound[1] > self.max_mesh_force_n[1])
+        });
         if could_rise {
             for (m, f) in self.max_mesh_force_n.iter_mut().zip(o.mesh_forces_n()) {
                 *m = if f > *m { f } else { *m };

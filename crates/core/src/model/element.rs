@@ -31,13 +31,20 @@ impl Contact {
     /// Classifies the deflection `u` of an element with half gap `beta`.
     #[inline]
     pub fn of(u: f64, beta: f64) -> Self {
-        if u > beta {
-            Contact::Drive
-        } else if u < -beta {
-            Contact::Back
-        } else {
-            Contact::Separated
+        match Self::sides(u, beta) {
+            [true, _] => Contact::Drive,
+            [_, true] => Contact::Back,
+            _ => Contact::Separated,
         }
+    }
+
+    /// Whether the deflection `u` of an element with half gap `beta` is [`Contact::Drive`],
+    /// and whether it is [`Contact::Back`] (neither: [`Contact::Separated`]): the one
+    /// classification, as two compares, for counters that need no `Contact` in between.
+    #[inline(always)]
+    pub fn sides(u: f64, beta: f64) -> [bool; 2] {
+        let drive = u > beta;
+        [drive, !drive & (u < -beta)]
     }
 
     /// +1 drive side, 0 separated, -1 back side: the value logged and written to CSV.

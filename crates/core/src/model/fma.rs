@@ -456,7 +456,7 @@ impl Dispatch {
             // and AVX (`Dispatch::new`).
             #[cfg(target_arch = "x86_64")]
             Kind::Avx512(m) => unsafe { step_avx512(s, m, sweep, h, y) },
-            Kind::Portable => s.fused_step(Portable, sweep, h, y),
+            Kind::Portable => step_portable(s, sweep, h, y),
         }
     }
 }
@@ -507,6 +507,18 @@ fn step4_avx512<const N: usize, S: FusedStep4<N>>(
     y: &mut [[f64; 4]; N],
 ) {
     s.fused_step4(a, sweeps, h, y);
+}
+
+/// The portable step, out of line like the others: inlined, it made the integrator's step too
+/// large to inline into the run loop, which then paid a second call per step.
+#[inline(never)]
+fn step_portable<const N: usize, S: FusedStep<N>>(
+    s: &S,
+    sweep: &mut PhasorSweep,
+    h: f64,
+    y: &mut [f64; N],
+) -> bool {
+    s.fused_step(Portable, sweep, h, y)
 }
 
 /// The step compiled with FMA (and the AVX it implies).

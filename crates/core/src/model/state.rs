@@ -102,8 +102,8 @@ impl ReducedState {
         std::array::from_fn(|i| self.0[i])
     }
 
-    /// The deflections of the five gap elements (mesh 1, mesh 2, bearings 1, 2, 4): δ̄1, δ̄2 and
-    /// The deflection of each gap element: δ̄1, δ̄2 and x̄i − x̄5 of bearings 1, 2, 4.
+    /// The deflection of each gap element (mesh 1, mesh 2, bearings 1, 2, 4): δ̄1, δ̄2 and
+    /// x̄i − x̄5 of bearings 1, 2, 4.
     #[inline]
     pub fn gap_deflections(&self) -> [f64; 5] {
         let y = &self.0;
