@@ -54,6 +54,72 @@ fn streamed_summaries_and_samples_equal_those_of_every_response() {
     }
 }
 
+/// The summary's figures against the same figures taken directly from every response: the
+/// extremes, the start-up peaks (the largest |x| of the whole run, wherever it falls), the
+/// contact fractions and the largest mesh forces bit for bit, the mean and RMS to rounding;
+/// for a window that is the whole run, its second half, and one that no output reaches.
+#[test]
+fn the_summary_is_what_the_responses_say() {
+    use geardyn::model::Contact;
+    let p = prepared("ordinary", Joint::Flexible, IntegratorKind::Rk4);
+    let sim = &p.simulation;
+    let all = sim.run_collect().expect("runs");
+    let static_n = sim.model().static_equilibrium().mesh_force_n;
+    let greatest = |xs: &mut dyn Iterator<Item = f64>| xs.fold(f64::NEG_INFINITY, f64::max);
+    for window_start_s in [0.0, 0.5 * sim.duration_s(), 2.0 * sim.duration_s()] {
+        let mut streamed = RunningSummary::new(window_start_s, static_n);
+        sim.run(&mut streamed).expect("runs");
+        let s = streamed.finish();
+        let window: Vec<_> = all.iter().filter(|r| r.t_s >= window_start_s).collect();
+        assert_eq!(
+            s.samples as usize,
+            window.len(),
+            "window from {window_start_s} s"
+        );
+        for i in 0..7 {
+            let x = |r: &geardyn::model::Response| r.displacements_m()[i];
+            let peak = greatest(&mut all.iter().map(|r| x(r).abs()));
+            assert_eq!(s.startup_peak_m[i].to_bits(), peak.to_bits(), "peak {i}");
+            if window.is_empty() {
+                continue;
+            }
+            let a = &s.dof[i];
+            let max = greatest(&mut window.iter().map(|r| x(r)));
+            let min = -greatest(&mut window.iter().map(|r| -x(r)));
+            assert_eq!((a.min, a.max), (min, max), "extremes {i}");
+            let n = window.len() as f64;
+            let mean = window.iter().map(|r| x(r)).sum::<f64>() / n;
+            let rms = (window.iter().map(|r| (x(r) - mean).powi(2)).sum::<f64>() / n).sqrt();
+            assert!(
+                (a.mean - mean).abs() <= 1e-9 * max.abs().max(min.abs()),
+                "mean {i}"
+            );
+            assert!(
+                (a.rms - rms).abs() <= 1e-6 * rms + 1e-300,
+                "rms {i}: {} {rms}",
+                a.rms
+            );
+        }
+        if window.is_empty() {
+            continue;
+        }
+        let n = window.len() as f64;
+        for k in 0..5 {
+            let share = |c: Contact| window.iter().filter(|r| r.contact[k] == c).count() as f64 / n;
+            assert_eq!(
+                s.separated_fraction[k],
+                share(Contact::Separated),
+                "element {k}"
+            );
+            assert_eq!(s.back_fraction[k], share(Contact::Back), "element {k}");
+        }
+        for j in 0..2 {
+            let max = greatest(&mut window.iter().map(|r| r.mesh_force_n[j]));
+            assert_eq!(s.max_mesh_force_n[j].to_bits(), max.to_bits(), "mesh {j}");
+        }
+    }
+}
+
 /// The exact mesh forces of `o` and their bounds from the sweep's stiffness, asserting that
 /// each bound holds (`what` names the run in the message).
 fn forces_and_bounds(o: &Output<'_>, what: &str) -> ([f64; 2], [f64; 2]) {

@@ -485,7 +485,9 @@ impl Simulation {
         let mut tau_last = tau0;
         let mut k = every;
         while k <= self.steps {
-            let tau = tau0 + k as f64 * h;
+            // Through i64: k ≤ MAX_STEPS < 2^53, so the same exact value, in one conversion
+            // instruction where baseline x86-64 needs six for a u64.
+            let tau = tau0 + k as i64 as f64 * h;
             // The state is read below from `output()`, in place, not from the copy returned.
             integ
                 .advance_to_step(tau, k)

@@ -190,8 +190,8 @@ impl RunningSummary {
         contact: &[Contact; 5],
         mesh_force_n: [f64; 2],
     ) {
-        self.push_peaks(v);
         if t_s < self.window_start_s {
+            self.push_peaks(v);
             return;
         }
         self.push_window(v, contact);
@@ -225,13 +225,35 @@ impl RunningSummary {
         }
     }
 
-    /// The start-up peaks of one output's displacements.
+    /// The start-up peaks of one output's displacements before the window (the window's own
+    /// largest |x| is max(|min|, |max|) of its extremes, exactly: [`RunningSummary::finish`]
+    /// takes it from there rather than each output paying for it twice).
     #[inline]
     fn push_peaks(&mut self, v: [f64; 7]) {
         for (p, x) in self.peak.iter_mut().zip(v) {
             let a = x.abs();
             *p = if a > *p { a } else { *p };
         }
+    }
+
+    /// The largest |x| of each displacement over the run: the start-up's before the window,
+    /// the window's from its extremes (the largest |x| of a set is the larger of |min| and
+    /// |max|, both exact).
+    fn whole_run_peaks(&self) -> [f64; 7] {
+        let m = &self.moments;
+        std::array::from_fn(|i| {
+            let p = self.peak[i];
+            if m.n == 0 {
+                return p;
+            }
+            let w = m.min[i].abs();
+            let w = if m.max[i].abs() > w {
+                m.max[i].abs()
+            } else {
+                w
+            };
+            if w > p { w } else { p }
+        })
     }
 
     /// The summary so far.
@@ -245,7 +267,7 @@ impl RunningSummary {
             dof: std::array::from_fn(|i| self.moments.amplitude(i)),
             separated_fraction: frac(separated),
             back_fraction: frac(self.back),
-            startup_peak_m: self.peak,
+            startup_peak_m: self.whole_run_peaks(),
             max_mesh_force_n: self.max_mesh_force_n,
             static_mesh_force_n: self.static_mesh_force_n,
         }
@@ -256,10 +278,10 @@ impl Observer for RunningSummary {
     #[inline(always)]
     fn observe(&mut self, o: &Output<'_>) -> ControlFlow<()> {
         let v = o.displacements_m();
-        self.push_peaks(v);
         if !self.in_window {
             if o.t_s() < self.window_start_s {
                 // Before the window only the start-up peak counts.
+                self.push_peaks(v);
                 return ControlFlow::Continue(());
             }
             self.in_window = true;
