@@ -227,7 +227,8 @@ static RERUN_OFF: std::sync::OnceLock<String> = std::sync::OnceLock::new();
 /// # Safety
 ///
 /// No other thread may exist (it could read or write the environment meanwhile): call it first
-/// thing in `main`. The binary's one `unsafe` besides the library's SIMD modules.
+/// thing in `main`. The binary's one `unsafe` (the library's are its SIMD modules and
+/// `ReducedState::from_ref`).
 #[allow(unsafe_code)]
 pub unsafe fn take_rerun_switch() {
     let Some(value) = std::env::var_os("RERUN") else {

@@ -234,11 +234,13 @@ fn models_take_the_detected_path() {
 
 /// Every compiled copy reports the new state's bound (`rk4_step`'s result, computed from its
 /// registers) as `is_bounded` finds it in the stored state: true from rest, false after a
-/// step from a state with one component NaN, infinite or past the divergence limit, for each
-/// component in turn, both joints.
+/// step from a state with one component NaN, infinite or past the divergence limit, and false
+/// after a step that carries a bounded state past the limit (a position just inside it, moving
+/// outwards), for each component in turn, both joints. And the integrator stops at that very
+/// step, on the fused path and on the plain reference path.
 #[test]
 fn every_copy_reports_the_bound_of_the_state_it_stores() {
-    use geardyn::solver::{DIVERGENCE_LIMIT, is_bounded};
+    use geardyn::solver::{DIVERGENCE_LIMIT, StageMode, Stop, is_bounded};
     fn check<const N: usize, S: OdeSystem<N>>(label: &str, sys: &S, rest: [f64; N]) {
         let h = 0.01;
         let step = |y0: [f64; N]| {
@@ -258,6 +260,22 @@ fn every_copy_reports_the_bound_of_the_state_it_stores() {
                 let mut y0 = rest;
                 y0[i] = bad;
                 assert!(!step(y0), "{label}: component {i} = {bad}");
+            }
+        }
+        for i in 0..N / 2 {
+            let mut y0 = rest;
+            y0[i] = 0.99999 * DIVERGENCE_LIMIT;
+            y0[i + N / 2] = 0.99 * DIVERGENCE_LIMIT;
+            assert!(is_bounded(&y0), "{label}: the start is bounded");
+            assert!(!step(y0), "{label}: position {i} carried past the limit");
+            for mode in [StageMode::Sweep, StageMode::Exact] {
+                let mut rk = Rk4::with_mode(sys, 0.0, y0, h, mode);
+                match rk.advance_to(10.0 * h) {
+                    Err(Stop::Diverged { tau, .. }) => {
+                        assert_eq!(tau, h, "{label} {mode:?}: position {i} stops at once");
+                    }
+                    other => panic!("{label} {mode:?}: position {i}: {other:?}"),
+                }
             }
         }
     }

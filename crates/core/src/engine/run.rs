@@ -46,7 +46,8 @@ pub struct RunReport {
 pub struct Output<'a> {
     /// Dimensionless time.
     pub tau: f64,
-    /// The reduced state (x̄6 = x̄5 when rigid): the integrator's own, in place.
+    /// The reduced state (x̄6 = x̄5 when rigid): the flexible joint's integrator's own, in
+    /// place; the rigid joint's 12 states widened into one buffer, a batch lane's gathered.
     pub state: &'a ReducedState,
     /// Steps taken from the run's start to this output (0 for the start).
     pub step: u64,
@@ -517,7 +518,7 @@ impl Simulation {
             }
             k += every;
         }
-        let end = if outputs == 1 { y0 } else { *integ.output() };
+        let end = *integ.output();
         Ok(report(
             Outcome::Completed,
             outputs,

@@ -182,7 +182,8 @@ impl RunningSummary {
     }
 
     /// Adds one output given as δ1, δ2, x1, x2, x4, x5, x6 (m), the contact states and the mesh
-    /// forces (N).
+    /// forces (N). The values must be finite, as a run's are (its divergence check stops it
+    /// first): the extremes and peaks are compare-selects that a NaN would pass through.
     pub fn push_values(
         &mut self,
         t_s: f64,

@@ -13,7 +13,8 @@
 //! The path is chosen once, when a model is built, from the features the CPU reports; the step
 //! is then one call into a copy of the same code compiled for those features.
 //!
-//! One of the two library modules allowed `unsafe` (the SIMD intrinsics of the fused steps).
+//! One of the two library modules allowed `unsafe` (the SIMD intrinsics of the fused steps);
+//! besides them only `ReducedState::from_ref` allows it, for one cast.
 #![allow(unsafe_code)]
 
 use std::ops::{Add, Div, Mul, Sub};

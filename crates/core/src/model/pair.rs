@@ -9,7 +9,8 @@
 //! not fit 16 registers as scalars; BENCHMARKS.md gives the measured figures). Every operation is lane by lane IEEE
 //! arithmetic, so a pair gives the same bits as the two scalar expressions it replaces.
 //!
-//! One of the two library modules allowed `unsafe` (the SIMD intrinsics of the fused step).
+//! One of the two library modules allowed `unsafe` (the SIMD intrinsics of the fused step);
+//! besides them only `ReducedState::from_ref` allows it, for one cast.
 #![allow(unsafe_code)]
 
 use std::ops::{Add, Mul, Sub};

@@ -25,13 +25,14 @@ pub trait Integrator<const N: usize> {
     fn stage_now(&self) -> Option<Self::Stage> {
         None
     }
-    /// The time of the last output (the start until the first advance).
+    /// The time reached: a fixed-step integrator's last step, an adaptive one's last output
+    /// (its solution may run ahead of it). After an advance, the time advanced to.
     fn tau(&self) -> f64;
     /// The solution's latest state: at [`Integrator::tau`] for a fixed-step integrator, at the
     /// end of its last step for an adaptive one (which may lie past the last output).
     fn state(&self) -> &[f64; N];
-    /// The state at the last output, [`Integrator::tau`], in place: an observer reads it where
-    /// the step stored it, without a copy between.
+    /// The state at [`Integrator::tau`], in place: after an advance, the state there, which
+    /// an observer reads where the step stored it, without a copy between.
     fn output(&self) -> &[f64; N];
     /// Advances to `tau_target` (≥ the current output time) and returns the state there.
     fn advance_to(&mut self, tau_target: f64) -> Result<[f64; N], Stop>;
