@@ -24,8 +24,9 @@ pub(crate) use imp::F2;
 #[cfg(target_arch = "x86_64")]
 mod imp {
     use std::arch::x86_64::{
-        __m128d, _mm_add_pd, _mm_cvtsd_f64, _mm_fmadd_pd, _mm_max_pd, _mm_min_pd, _mm_mul_pd,
-        _mm_set_pd, _mm_set1_pd, _mm_sub_pd, _mm_unpackhi_pd,
+        __m128d, _mm_add_pd, _mm_and_pd, _mm_andnot_pd, _mm_cmplt_pd, _mm_cvtsd_f64, _mm_fmadd_pd,
+        _mm_max_pd, _mm_min_pd, _mm_movemask_pd, _mm_mul_pd, _mm_set_pd, _mm_set1_pd, _mm_sub_pd,
+        _mm_unpackhi_pd,
     };
 
     /// Two lanes `[lo, hi]`.
@@ -69,6 +70,27 @@ mod imp {
                 let c = _mm_min_pd(beta.0, c);
                 F2(_mm_sub_pd(self.0, c))
             }
+        }
+
+        /// A mask, all ones in each lane whose magnitude is below `limit`'s (none for NaN).
+        #[inline(always)]
+        pub(crate) fn magnitude_below(self, limit: F2) -> F2 {
+            // SAFETY: SSE2 is part of every x86-64 CPU.
+            F2(unsafe { _mm_cmplt_pd(_mm_andnot_pd(_mm_set1_pd(-0.0), self.0), limit.0) })
+        }
+
+        /// Both masks' lanes set.
+        #[inline(always)]
+        pub(crate) fn and(self, r: F2) -> F2 {
+            // SAFETY: SSE2 is part of every x86-64 CPU.
+            F2(unsafe { _mm_and_pd(self.0, r.0) })
+        }
+
+        /// Whether both lanes of a mask are set.
+        #[inline(always)]
+        pub(crate) fn all_set(self) -> bool {
+            // SAFETY: SSE2 is part of every x86-64 CPU.
+            unsafe { _mm_movemask_pd(self.0) == 3 }
         }
 
         #[inline(always)]
@@ -142,6 +164,26 @@ mod imp {
                 lane(self.0[0], neg_beta.0[0], beta.0[0]),
                 lane(self.0[1], neg_beta.0[1], beta.0[1]),
             ])
+        }
+
+        /// A mask, all ones in each lane whose magnitude is below `limit`'s (none for NaN).
+        #[inline(always)]
+        pub(crate) fn magnitude_below(self, limit: F2) -> F2 {
+            let lane = |x: f64, l: f64| f64::from_bits(if x.abs() < l { u64::MAX } else { 0 });
+            F2([lane(self.0[0], limit.0[0]), lane(self.0[1], limit.0[1])])
+        }
+
+        /// Both masks' lanes set.
+        #[inline(always)]
+        pub(crate) fn and(self, r: F2) -> F2 {
+            let lane = |a: f64, b: f64| f64::from_bits(a.to_bits() & b.to_bits());
+            F2([lane(self.0[0], r.0[0]), lane(self.0[1], r.0[1])])
+        }
+
+        /// Whether both lanes of a mask are set.
+        #[inline(always)]
+        pub(crate) fn all_set(self) -> bool {
+            self.0.iter().all(|x| x.to_bits() == u64::MAX)
         }
 
         #[inline(always)]

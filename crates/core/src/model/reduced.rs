@@ -477,6 +477,11 @@ pub(crate) trait JointStep<const N: usize> {
     fn load<A: Arith>(a: A, y: [A::S; N]) -> PairState<A>;
     /// The state back.
     fn store<A: Arith>(a: A, y: &PairState<A>) -> [A::S; N];
+    /// [`crate::solver::is_bounded`] of one run's new state, as the step's pairs hold it:
+    /// a compare per pair and the masks and-ed in a short tree, one `movmskpd`. (LLVM's own
+    /// form of `is_bounded` here regrouped the values across the pairs and cost the step 6 ns
+    /// at the end of its longest chain.)
+    fn bounded(y: &[f64; N]) -> bool;
     /// (x̄5'', x̄6'') given the stage, the state, (f_b1, f_b2) and f_b4.
     fn box_accel<A: Arith, K: ScalarCoef<A>>(
         a: A,
@@ -504,6 +509,15 @@ impl JointStep<14> for FlexibleJoint {
     fn store<A: Arith>(a: A, y: &PairState<A>) -> [A::S; 14] {
         let ([q0, q1, q2, q3, q4, q5], [v0, v1, v2, v3, v4, v5]) = y.split(a);
         [q0, q1, q2, q3, q4, q5, y.x6, v0, v1, v2, v3, v4, v5, y.u6]
+    }
+
+    #[inline(always)]
+    fn bounded(y: &[f64; 14]) -> bool {
+        let limit = F2::splat(crate::solver::DIVERGENCE_LIMIT);
+        let ok = |i: usize, j: usize| F2::new(y[i], y[j]).magnitude_below(limit);
+        let positions = ok(0, 1).and(ok(2, 3)).and(ok(4, 5));
+        let rates = ok(7, 8).and(ok(9, 10)).and(ok(11, 12));
+        positions.and(rates).and(ok(6, 13)).all_set()
     }
 
     #[inline(always)]
@@ -543,6 +557,15 @@ impl JointStep<12> for RigidJoint {
     fn store<A: Arith>(a: A, y: &PairState<A>) -> [A::S; 12] {
         let ([q0, q1, q2, q3, q4, q5], [v0, v1, v2, v3, v4, v5]) = y.split(a);
         [q0, q1, q2, q3, q4, q5, v0, v1, v2, v3, v4, v5]
+    }
+
+    #[inline(always)]
+    fn bounded(y: &[f64; 12]) -> bool {
+        let limit = F2::splat(crate::solver::DIVERGENCE_LIMIT);
+        let ok = |i: usize| F2::new(y[i], y[i + 1]).magnitude_below(limit);
+        let positions = ok(0).and(ok(2)).and(ok(4));
+        let rates = ok(6).and(ok(8)).and(ok(10));
+        positions.and(rates).all_set()
     }
 
     #[inline(always)]
@@ -786,7 +809,7 @@ impl<const N: usize, J: JointStep<N>> FusedStep<N> for Reduced<J> {
         let next = joint_step::<N, J, _, _, _>(a, &self.pairs, &self.scalars, &stages, h, *y);
         *y = next;
         // From the values in registers, not from `y` (see `OdeSystem::rk4_step`).
-        crate::solver::is_bounded(&next)
+        J::bounded(&next)
     }
 }
 
