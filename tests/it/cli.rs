@@ -1101,14 +1101,24 @@ fn without_a_display_the_default_recording_is_saved_not_sent_to_a_viewer() {
     assert!(!mark.exists(), "a viewer was spawned");
 }
 
+/// Whether a real Rerun viewer already listens on this machine's port 9876 (the viewer-wait
+/// tests would connect to it rather than wait): says so, for the tests that then skip.
+#[cfg(unix)]
+fn a_viewer_already_listens() -> bool {
+    let listens = std::net::TcpStream::connect(("127.0.0.1", 9876)).is_ok();
+    if listens {
+        eprintln!("skipped: a Rerun viewer already listens on this machine's port 9876");
+    }
+    listens
+}
+
 /// Ctrl-C while the recording waits for a viewer that does not listen ends the wait at once:
 /// the recording is saved to the default file and the note says why (the wait ignored Ctrl-C
 /// for its whole length, and a second Ctrl-C would have ended the process without the file).
 #[cfg(unix)]
 #[test]
 fn ctrl_c_during_the_viewer_wait_saves_the_default_file() {
-    if std::net::TcpStream::connect(("127.0.0.1", 9876)).is_ok() {
-        eprintln!("skipped: a Rerun viewer already listens on this machine's port 9876");
+    if a_viewer_already_listens() {
         return;
     }
     let dir = tempdir();
@@ -1196,8 +1206,7 @@ fn rerun_off_saves_the_recording_and_starts_no_viewer() {
 #[cfg(unix)]
 #[test]
 fn a_viewer_that_never_listens_gets_the_default_file_instead() {
-    if std::net::TcpStream::connect(("127.0.0.1", 9876)).is_ok() {
-        eprintln!("skipped: a Rerun viewer already listens on this machine's port 9876");
+    if a_viewer_already_listens() {
         return;
     }
     let dir = tempdir();
