@@ -184,6 +184,21 @@ pub fn collect_with(
     csv: Option<&mut dyn Write>,
     stop: &AtomicBool,
 ) -> Result<Collected, CollectError> {
+    if stride.is_none() && envelope.is_none() && csv.is_none() {
+        // Summaries only, with nothing else to hand the output to: the run loop compiled for
+        // these two observers alone carries no per-output tests of the absent ones, and no
+        // `Output` in memory for their out-of-line calls (BENCHMARKS.md, ninth session).
+        let mut observers = (RunningSummary::of(sim), StopFlag(stop));
+        let report = sim.run(&mut observers)?;
+        return Ok(Collected {
+            samples: Vec::new(),
+            contact_changes: Vec::new(),
+            series: Vec::new(),
+            series_bucket_outputs: 0,
+            summary: observers.0.finish(),
+            report,
+        });
+    }
     let mut observers = (
         RunningSummary::of(sim),
         stride.map(|s| {
