@@ -1,7 +1,7 @@
 //! MODEL.md 9.3-9.7 on the full model: static equilibrium, energy, transient decay, linear limit,
 //! physical against reduced form, DOPRI5 against a fine RK4 reference, determinism.
 use crate::common::*;
-use geardyn::design::{DesignParams, GearTrain, Joint};
+use geardyn::design::{Design, DesignParams, GearTrain, Joint};
 use geardyn::engine::{IntegratorKind, SimOptions, Simulation};
 use geardyn::model::{
     InitialCondition, Model, PhysicalForm, ReducedState, STANDARD_GRAVITY_M_PER_S2,
@@ -432,4 +432,69 @@ fn runs_are_deterministic_and_the_phasor_path_matches_the_exact_path() {
             ye[i]
         );
     }
+}
+
+/// The contact patterns that the summary tallies are the contact states, bit for bit: with
+/// each element's deflection on its edges (u = ±β exactly, the next doubles either side, ±0)
+/// and at random over six decades, for the ordinary design's half widths and for zero ones
+/// (where ±0 sits on both edges at once).
+#[test]
+fn contact_patterns_are_the_contact_states() {
+    use geardyn::model::Contact;
+    let d = Design::builtin("ordinary").expect("built in");
+    let m = Model::new(d.params(), Joint::Flexible, None);
+    let mut zero = m.dimless;
+    zero.beta_mesh = [0.0; 2];
+    zero.beta_b = [0.0; 3];
+    let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut random = move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let unit = (seed >> 11) as f64 / (1u64 << 53) as f64;
+        let decade = ((seed >> 3) % 7) as i32 - 3;
+        (2.0 * unit - 1.0) * 10f64.powi(decade)
+    };
+    let mut checked = 0;
+    for dimless in [&m.dimless, &zero] {
+        let beta = dimless.gap_half_widths();
+        for case in 0..4000 {
+            // Positions δ̄1, δ̄2, x̄1, x̄2, x̄4, x̄5: x̄5 = 0 in the edge cases, so that each
+            // bearing's deflection is its x̄i exactly.
+            let mut q: [f64; 6] = std::array::from_fn(|_| random());
+            if case < 2000 {
+                q[5] = if case % 2 == 0 { 0.0 } else { -0.0 };
+                for k in 0..5 {
+                    let b = beta[k];
+                    let edges = [
+                        b,
+                        -b,
+                        b.next_up(),
+                        b.next_down(),
+                        (-b).next_up(),
+                        (-b).next_down(),
+                        0.0,
+                        -0.0,
+                    ];
+                    let pick = (case / 2 + 3 * k) % (edges.len() + 1);
+                    let u = edges.get(pick).copied().unwrap_or_else(&mut random);
+                    q[k] = u;
+                }
+            }
+            let mut y = [0.0; 14];
+            y[..6].copy_from_slice(&q);
+            y[6] = random();
+            let s = ReducedState(y);
+            let contacts = s.contacts(dimless);
+            let [drive, back] = s.contact_patterns(dimless);
+            for (k, c) in contacts.iter().enumerate() {
+                let bits = [drive >> k & 1 == 1, back >> k & 1 == 1];
+                let expected = [*c == Contact::Drive, *c == Contact::Back];
+                assert_eq!(bits, expected, "element {k} of {y:?} (β {beta:?})");
+            }
+            assert_eq!((drive | back) >> 5, 0, "bits beyond the five elements");
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 8000);
 }

@@ -47,11 +47,15 @@ impl Moments {
         }
     }
 
+    /// Starts the moments at their first value (the shift; [`Moments::push`] it next).
+    #[inline]
+    fn start(&mut self, first: [f64; 7]) {
+        self.shift = first;
+    }
+
+    /// Adds one value: the first one after [`Moments::start`] with it.
     #[inline(always)]
     fn push(&mut self, v: [f64; 7]) {
-        if self.n == 0 {
-            self.shift = v;
-        }
         self.n += 1;
         // One index over six arrays of the seven coordinates.
         #[allow(clippy::needless_range_loop)]
@@ -135,6 +139,10 @@ impl Summary {
     }
 }
 
+/// The patterns of five gap elements' sides: 2^5.
+const PATTERNS: usize = 32;
+const MASK: u32 = PATTERNS as u32 - 1;
+
 /// Accumulates a [`Summary`] from streamed responses.
 #[derive(Debug, Clone)]
 pub struct RunningSummary {
@@ -142,10 +150,11 @@ pub struct RunningSummary {
     /// Whether an observed output has reached the window (times only grow in a run).
     in_window: bool,
     moments: Moments,
-    /// Outputs of the window each gap element spent on its drive side and on its back side
-    /// (separated: the rest).
-    drive: [u64; 5],
-    back: [u64; 5],
+    /// Outputs of the window per pattern of gap elements on their drive side, and on their
+    /// back side ([`crate::model::ReducedState::contact_patterns`]; separated: the rest):
+    /// one increment of each per output, the five counts per side summed from them at the end.
+    drive_patterns: [u64; PATTERNS],
+    back_patterns: [u64; PATTERNS],
     peak: [f64; 7],
     max_mesh_force_n: [f64; 2],
     static_mesh_force_n: [f64; 2],
@@ -159,8 +168,8 @@ impl RunningSummary {
             window_start_s,
             in_window: false,
             moments: Moments::new(),
-            drive: [0; 5],
-            back: [0; 5],
+            drive_patterns: [0; PATTERNS],
+            back_patterns: [0; PATTERNS],
             peak: [0.0; 7],
             max_mesh_force_n: [f64::NEG_INFINITY; 2],
             static_mesh_force_n,
@@ -195,6 +204,9 @@ impl RunningSummary {
             self.push_peaks(v);
             return;
         }
+        if self.moments.n == 0 {
+            self.moments.start(v);
+        }
         self.push_window(v, contact);
         for (m, f) in self.max_mesh_force_n.iter_mut().zip(mesh_force_n) {
             if f > *m {
@@ -203,27 +215,31 @@ impl RunningSummary {
         }
     }
 
-    /// The window's moments and contact counts of one output (counted without branches: near
-    /// a contact's edge its state changes unpredictably from output to output).
-    #[inline(always)]
+    /// The window's moments and contact counts of one output.
     fn push_window(&mut self, v: [f64; 7], contact: &[Contact; 5]) {
-        self.moments.push(v);
-        for (k, c) in contact.iter().enumerate() {
-            self.drive[k] += u64::from(*c == Contact::Drive);
-            self.back[k] += u64::from(*c == Contact::Back);
-        }
+        let pattern =
+            |side: Contact| (0..5).fold(0, |bits, k| bits | u32::from(contact[k] == side) << k);
+        self.push_window_patterns(v, [pattern(Contact::Drive), pattern(Contact::Back)]);
     }
 
-    /// [`RunningSummary::push_window`] given the gap elements' deflections and half widths,
-    /// counted from [`Contact::sides`] without the contact states in between.
+    /// [`RunningSummary::push_window`] given the contact patterns (counted without branches:
+    /// near a contact's edge its state changes unpredictably from output to output).
     #[inline(always)]
-    fn push_window_gaps(&mut self, v: [f64; 7], u: [f64; 5], beta: [f64; 5]) {
+    fn push_window_patterns(&mut self, v: [f64; 7], [drive, back]: [u32; 2]) {
         self.moments.push(v);
-        for k in 0..5 {
-            let [drive, back] = Contact::sides(u[k], beta[k]);
-            self.drive[k] += u64::from(drive);
-            self.back[k] += u64::from(back);
-        }
+        // Masked, so that the indices are provably in range (the patterns have five bits).
+        self.drive_patterns[(drive & MASK) as usize] += 1;
+        self.back_patterns[(back & MASK) as usize] += 1;
+    }
+
+    /// The outputs each element spent on a side, from the counts of the patterns.
+    fn side_counts(patterns: &[u64; PATTERNS]) -> [u64; 5] {
+        std::array::from_fn(|k| {
+            (0..PATTERNS)
+                .filter(|p| p & (1 << k) != 0)
+                .map(|p| patterns[p])
+                .sum()
+        })
     }
 
     /// The start-up peaks of one output's displacements before the window (the window's own
@@ -261,13 +277,15 @@ impl RunningSummary {
     pub fn finish(&self) -> Summary {
         let n = self.moments.n;
         let frac = |c: [u64; 5]| c.map(|k| k as f64 / n.max(1) as f64);
-        let separated: [u64; 5] = std::array::from_fn(|k| n - self.drive[k] - self.back[k]);
+        let drive = Self::side_counts(&self.drive_patterns);
+        let back = Self::side_counts(&self.back_patterns);
+        let separated: [u64; 5] = std::array::from_fn(|k| n - drive[k] - back[k]);
         Summary {
             window_start_s: self.window_start_s,
             samples: n,
             dof: std::array::from_fn(|i| self.moments.amplitude(i)),
             separated_fraction: frac(separated),
-            back_fraction: frac(self.back),
+            back_fraction: frac(back),
             startup_peak_m: self.whole_run_peaks(),
             max_mesh_force_n: self.max_mesh_force_n,
             static_mesh_force_n: self.static_mesh_force_n,
@@ -286,12 +304,11 @@ impl Observer for RunningSummary {
                 return ControlFlow::Continue(());
             }
             self.in_window = true;
+            if self.moments.n == 0 {
+                self.moments.start(v);
+            }
         }
-        self.push_window_gaps(
-            v,
-            o.state.gap_deflections(),
-            o.model().dimless.gap_half_widths(),
-        );
+        self.push_window_patterns(v, o.state.contact_patterns(&o.model().dimless));
         // The mesh forces cost two cosines: with the sweep's stiffness at hand they are
         // evaluated only where a bound without trigonometry says they could raise a maximum,
         // which leaves the maxima the bits of evaluating them at every output.

@@ -93,6 +93,13 @@ mod imp {
             unsafe { _mm_movemask_pd(self.0) == 3 }
         }
 
+        /// The lanes' sign bits: bit 0 the low lane's, bit 1 the high lane's.
+        #[inline(always)]
+        pub(crate) fn sign_bits(self) -> u32 {
+            // SAFETY: SSE2 is part of every x86-64 CPU.
+            (unsafe { _mm_movemask_pd(self.0) }) as u32
+        }
+
         #[inline(always)]
         pub(super) fn add(self, r: F2) -> F2 {
             // SAFETY: SSE2 is part of every x86-64 CPU.
@@ -184,6 +191,12 @@ mod imp {
         #[inline(always)]
         pub(crate) fn all_set(self) -> bool {
             self.0.iter().all(|x| x.to_bits() == u64::MAX)
+        }
+
+        /// The lanes' sign bits: bit 0 the low lane's, bit 1 the high lane's.
+        #[inline(always)]
+        pub(crate) fn sign_bits(self) -> u32 {
+            u32::from(self.0[0].is_sign_negative()) | u32::from(self.0[1].is_sign_negative()) << 1
         }
 
         #[inline(always)]

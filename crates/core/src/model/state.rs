@@ -2,6 +2,7 @@
 //! vocabulary for δ̄1, δ̄2, x̄1, x̄2, x̄4, x̄5, x̄6 and their rates, and the one classifier of the
 //! contacts.
 
+use super::pair::F2;
 use super::{Contact, Dimensionless};
 
 /// A coordinate of the reduced model: the two mesh deflections along their lines of action and
@@ -117,6 +118,38 @@ impl ReducedState {
         let u = self.gap_deflections();
         let beta = d.gap_half_widths();
         std::array::from_fn(|k| Contact::of(u[k], beta[k]))
+    }
+
+    /// [`ReducedState::contacts`] as two bit patterns: bit k of the first set when gap element
+    /// k (mesh 1, mesh 2, bearings 1, 2, 4) is on its drive side, of the second when on its
+    /// back side (neither: separated). For counters that tally the patterns rather than five
+    /// states.
+    ///
+    /// The same classification as [`Contact::sides`], from signs: β − u is negative exactly
+    /// when u > β, and u + β exactly when u < −β (a rounded sum or difference has the sign of
+    /// the exact one, and is zero only when that is), and element by element these are the
+    /// same deflections. Two packed operations per pair of elements and a `movmskpd` each,
+    /// instead of a compare and a counter per element and side (BENCHMARKS.md, ninth session).
+    #[inline(always)]
+    pub fn contact_patterns(&self, d: &Dimensionless) -> [u32; 2] {
+        let y = &self.0;
+        let x5 = F2::splat(y[5]);
+        // The deflections in pairs, the last padded with +0 (of a zero gap: never in contact).
+        let u = [
+            F2::new(y[0], y[1]),
+            F2::new(y[2], y[3]) - x5,
+            F2::new(y[4] - y[5], 0.0),
+        ];
+        let beta = [
+            F2::new(d.beta_mesh[0], d.beta_mesh[1]),
+            F2::new(d.beta_b[0], d.beta_b[1]),
+            F2::new(d.beta_b[2], 0.0),
+        ];
+        let bits = |s: [F2; 3]| s[0].sign_bits() | s[1].sign_bits() << 2 | s[2].sign_bits() << 4;
+        let drive = bits(std::array::from_fn(|i| beta[i] - u[i]));
+        let back = bits(std::array::from_fn(|i| u[i] + beta[i]));
+        // As `Contact::sides`: drive first (both at once only for a negative half width).
+        [drive, back & !drive]
     }
 
     /// The rigid joint's 12 states (no x̄6, x̄6').
