@@ -11,7 +11,7 @@
 //! samples) and a whole run whose observer does nothing, against the bare step, in alternating
 //! batches: the cost of the output path and of the run loop alone.
 //!
-//! Run with `cargo run --release --example step_timing`.
+//! Run with `cargo run --release --example step_timing` (`-- summary` for the last line alone).
 
 use std::hint::black_box;
 use std::ops::ControlFlow;
@@ -95,6 +95,11 @@ fn main() -> anyhow::Result<()> {
     let d = Design::builtin("ordinary")?;
     let flexible = Model::new(d.params(), Joint::Flexible, None);
     let rigid = Model::new(d.params(), Joint::Rigid, None);
+    // `-- summary`: the last line alone (a quick comparison of two builds, run in turns).
+    let summary_only = std::env::args().nth(1).as_deref() == Some("summary");
+    if summary_only {
+        return report_summary_run(&flexible, StepPath::detected());
+    }
     // The default path first, then the others this CPU has.
     let detected = StepPath::detected();
     let mut paths = vec![detected];
@@ -174,6 +179,11 @@ fn main() -> anyhow::Result<()> {
             paths[0].name()
         );
     }
+    report_summary_run(&flexible, paths[0])
+}
+
+/// The summaries-only run and the run with an observer that does nothing, against the bare step.
+fn report_summary_run(flexible: &Model, path: StepPath) -> anyhow::Result<()> {
     let sim = Simulation::new(
         flexible.clone(),
         SimOptions {
@@ -187,7 +197,7 @@ fn main() -> anyhow::Result<()> {
          bare step in the same minutes ({:.2}x; path {}); the run loop with an observer that \
          does nothing: {empty:.1} ns ({:.2}x)",
         summary / bare,
-        paths[0].name(),
+        path.name(),
         empty / bare
     );
     Ok(())
