@@ -436,8 +436,8 @@ fn runs_are_deterministic_and_the_phasor_path_matches_the_exact_path() {
 
 /// The contact patterns that the summary tallies are the contact states, bit for bit: with
 /// each element's deflection on its edges (u = ±β exactly, the next doubles either side, ±0)
-/// and at random over six decades, for the ordinary design's half widths and for zero ones
-/// (where ±0 sits on both edges at once).
+/// and at random over six decades, for the ordinary design's half widths and for zero ones,
+/// +0 and -0 (where ±0 sits on both edges at once).
 #[test]
 fn contact_patterns_are_the_contact_states() {
     use geardyn::model::Contact;
@@ -446,6 +446,9 @@ fn contact_patterns_are_the_contact_states() {
     let mut zero = m.dimless;
     zero.beta_mesh = [0.0; 2];
     zero.beta_b = [0.0; 3];
+    let mut negative_zero = m.dimless;
+    negative_zero.beta_mesh = [-0.0; 2];
+    negative_zero.beta_b = [-0.0; 3];
     let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
     let mut random = move || {
         seed = seed
@@ -456,7 +459,7 @@ fn contact_patterns_are_the_contact_states() {
         (2.0 * unit - 1.0) * 10f64.powi(decade)
     };
     let mut checked = 0;
-    for dimless in [&m.dimless, &zero] {
+    for dimless in [&m.dimless, &zero, &negative_zero] {
         let beta = dimless.gap_half_widths();
         for case in 0..4000 {
             // Positions δ̄1, δ̄2, x̄1, x̄2, x̄4, x̄5: x̄5 = 0 in the edge cases, so that each
@@ -496,5 +499,5 @@ fn contact_patterns_are_the_contact_states() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 8000);
+    assert_eq!(checked, 12000);
 }

@@ -140,10 +140,13 @@ impl ReducedState {
             F2::new(y[2], y[3]) - x5,
             F2::new(y[4] - y[5], 0.0),
         ];
+        // + 0 makes a half width of -0 (a design may give it) +0, so that u = 0 yields +0
+        // below, never -0: neither side, as `Contact::sides` has it.
+        let zero = F2::splat(0.0);
         let beta = [
-            F2::new(d.beta_mesh[0], d.beta_mesh[1]),
-            F2::new(d.beta_b[0], d.beta_b[1]),
-            F2::new(d.beta_b[2], 0.0),
+            F2::new(d.beta_mesh[0], d.beta_mesh[1]) + zero,
+            F2::new(d.beta_b[0], d.beta_b[1]) + zero,
+            F2::new(d.beta_b[2], 0.0) + zero,
         ];
         let bits = |s: [F2; 3]| s[0].sign_bits() | s[1].sign_bits() << 2 | s[2].sign_bits() << 4;
         let drive = bits(std::array::from_fn(|i| beta[i] - u[i]));
