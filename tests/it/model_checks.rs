@@ -435,9 +435,10 @@ fn runs_are_deterministic_and_the_phasor_path_matches_the_exact_path() {
 }
 
 /// The contact patterns that the summary tallies are the contact states, bit for bit: with
-/// each element's deflection on its edges (u = ±β exactly, the next doubles either side, ±0)
-/// and at random over six decades, for the ordinary design's half widths and for zero ones,
-/// +0 and -0 (where ±0 sits on both edges at once).
+/// each element's deflection on its edges (u = ±β exactly, the next doubles either side, ±0,
+/// ±f64::MAX, the smallest normal and subnormal) and at random over six decades, for the
+/// ordinary design's half widths, for zero ones, +0 and -0 (where ±0 sits on both edges at
+/// once), and for subnormal and huge ones.
 #[test]
 fn contact_patterns_are_the_contact_states() {
     use geardyn::model::Contact;
@@ -449,6 +450,10 @@ fn contact_patterns_are_the_contact_states() {
     let mut negative_zero = m.dimless;
     negative_zero.beta_mesh = [-0.0; 2];
     negative_zero.beta_b = [-0.0; 3];
+    // Half widths at the ends of the range: the smallest subnormal, a normal one, a huge one.
+    let mut extreme = m.dimless;
+    extreme.beta_mesh = [5e-324, f64::MIN_POSITIVE];
+    extreme.beta_b = [1e300, f64::MAX, 3e-310];
     let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
     let mut random = move || {
         seed = seed
@@ -459,7 +464,7 @@ fn contact_patterns_are_the_contact_states() {
         (2.0 * unit - 1.0) * 10f64.powi(decade)
     };
     let mut checked = 0;
-    for dimless in [&m.dimless, &zero, &negative_zero] {
+    for dimless in [&m.dimless, &zero, &negative_zero, &extreme] {
         let beta = dimless.gap_half_widths();
         for case in 0..4000 {
             // Positions δ̄1, δ̄2, x̄1, x̄2, x̄4, x̄5: x̄5 = 0 in the edge cases, so that each
@@ -478,6 +483,12 @@ fn contact_patterns_are_the_contact_states() {
                         (-b).next_down(),
                         0.0,
                         -0.0,
+                        f64::MAX,
+                        -f64::MAX,
+                        f64::MIN_POSITIVE,
+                        -f64::MIN_POSITIVE,
+                        5e-324,
+                        -5e-324,
                     ];
                     let pick = (case / 2 + 3 * k) % (edges.len() + 1);
                     let u = edges.get(pick).copied().unwrap_or_else(&mut random);
@@ -499,5 +510,5 @@ fn contact_patterns_are_the_contact_states() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 12000);
+    assert_eq!(checked, 16000);
 }

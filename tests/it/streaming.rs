@@ -243,3 +243,25 @@ fn the_csv_of_the_streamed_run_is_every_response() {
     assert!(!plain.is_empty());
     assert!(streamed == plain, "the CSV rows differ");
 }
+
+/// A stop flag already set (Ctrl-C before the first step) ends a summaries-only run and one
+/// that keeps samples alike: after the start's output, with nothing in the window and the state
+/// the run started from.
+#[test]
+fn a_set_stop_flag_ends_both_kinds_of_collect_at_the_start() {
+    use geardyn::engine::Outcome;
+    let p = prepared("ordinary", Joint::Flexible, IntegratorKind::Rk4);
+    let sim = &p.simulation;
+    let stop = AtomicBool::new(true);
+    let only = collect(sim, None, None, &stop).expect("runs");
+    let kept = collect(sim, Some(sim.series_stride()), None, &stop).expect("runs");
+    for c in [&only, &kept] {
+        assert_eq!(c.report.outcome, Outcome::StoppedByObserver);
+        assert_eq!(c.report.outputs, 1);
+        assert_eq!(c.report.end, sim.initial());
+        assert_eq!(c.summary.samples, 0);
+    }
+    assert_eq!(only.summary, kept.summary);
+    assert!(only.samples.is_empty());
+    assert_eq!(kept.samples.len(), 1);
+}
