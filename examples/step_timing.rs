@@ -96,9 +96,10 @@ fn main() -> anyhow::Result<()> {
     let flexible = Model::new(d.params(), Joint::Flexible, None);
     let rigid = Model::new(d.params(), Joint::Rigid, None);
     // `-- summary`: the last line alone (a quick comparison of two builds, run in turns).
-    let summary_only = std::env::args().nth(1).as_deref() == Some("summary");
-    if summary_only {
-        return report_summary_run(&flexible, StepPath::detected());
+    match std::env::args().nth(1).as_deref() {
+        None => {}
+        Some("summary") => return report_summary_run(&flexible, StepPath::detected()),
+        Some(other) => anyhow::bail!("unknown argument `{other}`: give none, or `summary`"),
     }
     // The default path first, then the others this CPU has.
     let detected = StepPath::detected();
